@@ -17,6 +17,8 @@ import webbrowser
 log = logging.getLogger("lightlab.app")
 STALE_RETRY_S = 0.01      # re-ask for a frame still being encoded after this (trame-vtk: 0.5 s)
 SETTLE_S = 0.15           # push the final frame again this long after the last change
+STALE_POLL_S = 0.01       # ask for a frame still being encoded this often ...
+STALE_POLL_FOR_S = 5.0    # ... for at most this long after the last change
 
 
 def add_arguments(p):
@@ -157,6 +159,7 @@ def make_server(scene, client_render=False, name="lightlab"):
             state.flush()
             ctrl.view_update()
             _settle_later()
+            _poll_stale_later()
         except Exception:
             log.exception("render failed")
 
@@ -175,8 +178,31 @@ def make_server(scene, client_render=False, name="lightlab"):
         pending["settle"] = None
         try:
             ctrl.view_update()
+            _poll_stale_later()
         except Exception:
             log.exception("render failed")
+
+    def _poll_stale_later():
+        try:
+            loop = asyncio.get_running_loop()
+        except RuntimeError:
+            return
+        if pending.get("poll") is None:
+            pending["poll"] = loop.call_later(STALE_POLL_S, _poll_stale, loop.time())
+
+    def _poll_stale(started):
+        # vtkWebApplication encodes on a worker thread and first hands out the previous frame
+        # marked "stale"; trame-vtk's retry gives up after one more try (its back-off test
+        # `delta >= d * (count + 1)` fails when the retry fires on time), so a busy encoder
+        # could leave the page on an old picture. Ask for the finished frame -- no new
+        # render, no cache invalidation -- until none is stale or STALE_POLL_FOR_S passed.
+        pending["poll"] = None
+        try:
+            if stale_images.push() and asyncio.get_running_loop().time() - started < STALE_POLL_FOR_S:
+                pending["poll"] = asyncio.get_running_loop().call_later(
+                    STALE_POLL_S, _poll_stale, started)
+        except Exception:
+            log.exception("stale frame poll failed")
 
     def schedule():
         # Coalesce bursts of changes into one recompute + image; never drops the last value.
@@ -190,6 +216,7 @@ def make_server(scene, client_render=False, name="lightlab"):
             lab.flush()
 
     lab.listeners.append(push)
+    stale_images = StaleImages(server)
 
     state.update(ui_values(lab.scene))
     state.update({"message": "", "message_kind": "info", "mesh_path": "", "state_upload": None,
@@ -304,6 +331,27 @@ def make_server(scene, client_render=False, name="lightlab"):
     from lightlab.app import lesson_panel         # issue #7: the lesson panel
     lesson_panel.attach(server, lab)
     return server
+
+
+class StaleImages:
+    """The views whose last pushed image was a stale one (trame-vtk's image protocol)."""
+
+    def __init__(self, server):
+        self.server = server
+
+    def protocols(self):
+        root = getattr(self.server, "_root_protocol", None)
+        return [p for p in getattr(root, "linkProtocols", []) if hasattr(p, "last_stale_time")]
+
+    def push(self) -> bool:
+        """Push the encoded frame of every stale view; True if one is still stale."""
+        still = False
+        for proto in self.protocols():
+            for v_id, t in list(proto.last_stale_time.items()):
+                if t and v_id in getattr(proto, "tracking_views", {}):
+                    proto.push_render(v_id)
+                    still = still or bool(proto.last_stale_time.get(v_id))
+        return still
 
 
 __all__ = ["add_arguments", "run", "make_server"]
