@@ -4,7 +4,10 @@ Starts `lightlab serve` on 127.0.0.1 with a ~100k-vertex sphere lit by the eight
 spot lights of S3, opens it in Chromium (Debian's /usr/bin/chromium driven by the
 playwright package), then changes a light's slider value >= 50 times the way the slider does (setting
 its trame state in the page). Latency = from that input to the `load` event of the
-next view image, both read with performance.now() in the page. Reports p50, p95.
+next view image, both read with performance.now() in the page. Reports p50, p95,
+and where the server's part of that time goes (measured afterwards in this process on
+the same scene at the page's view size: shading, colour write, VTK render, render +
+JPEG encode), so the remainder is scheduling, transport and the browser's decode.
 """
 from __future__ import annotations
 
@@ -108,6 +111,8 @@ def measure(changes=60, warmup=5, progress=True):
                 page.goto(url)
                 page.wait_for_function("() => { const i = document.querySelector('#lightlab-view img');"
                                        " return i && i.complete && i.naturalWidth > 0 }")
+                size = page.evaluate("() => { const i = document.querySelector('#lightlab-view img');"
+                                     " return [i.naturalWidth, i.naturalHeight] }")
                 page.evaluate(_HOOK)
                 _quiet(page, idle_s=2.0, timeout=30.0)
                 out = []
@@ -132,12 +137,67 @@ def measure(changes=60, warmup=5, progress=True):
                 proc.wait(timeout=10)
             except subprocess.TimeoutExpired:
                 proc.kill()
-    return out
+    return out, tuple(size)
+
+
+def _median_ms(fn, runs=15):
+    fn()
+    ts = []
+    for _ in range(runs):
+        t0 = time.perf_counter()
+        fn()
+        ts.append(time.perf_counter() - t0)
+    return 1e3 * float(np.median(ts))
+
+
+def server_breakdown(size, runs=15):
+    """Median ms of the server's steps for one slider change, in this process."""
+    import pyvista as pv
+    from vtkmodules.vtkWebCore import vtkWebApplication
+
+    from lightlab.app.lab import Lab
+    from lightlab.app.scene_model import AppScene
+    pv.OFF_SCREEN = True
+    with tempfile.TemporaryDirectory() as tmp, open(_scene_file(tmp)) as f:
+        scene = AppScene.from_dict(json.load(f))
+    lab = Lab(scene, size=tuple(size))
+    try:
+        rw = lab.view.plotter.ren_win
+        rw.SetSize(*size)
+        rw.Render()
+        shade, write = [], []
+
+        def refresh():
+            t = lab.refresh()
+            shade.append(t["shade_ms"])
+            write.append(t["write_ms"])
+        _median_ms(refresh, runs)
+        app = vtkWebApplication()
+
+        def render():
+            lab.refresh()
+            rw.Render()
+
+        def render_encode():
+            lab.refresh()
+            app.InvalidateCache(rw)
+            app.StillRenderToBuffer(rw, 0, 100)
+            while app.GetHasImagesBeingProcessed(rw):      # the encoder thread's JPEG
+                time.sleep(0.0005)
+                app.StillRenderToBuffer(rw, 0, 100)
+        refresh_ms = _median_ms(lab.refresh, runs)
+        return {"view_size": list(size), "n_vertices": lab.mesh.n_vertices,
+                "shade_ms": float(np.median(shade)), "write_ms": float(np.median(write)),
+                "render_ms": _median_ms(render, runs) - refresh_ms,
+                "render_encode_ms": _median_ms(render_encode, runs) - refresh_ms}
+    finally:
+        lab.view.close()
 
 
 def run_ui(args) -> int:
     try:
-        lat = np.array(measure())
+        lat, size = measure()
+        lat = np.array(lat)
     except ImportError as e:
         print(f"lightlab bench --ui needs playwright and chromium ({e})", file=sys.stderr)
         return 2
@@ -146,8 +206,14 @@ def run_ui(args) -> int:
           f"(~101k vertices), 8 spot lights, server-side rendering:")
     print(f"  p50 {p50:.0f} ms   p95 {p95:.0f} ms   max {lat.max():.0f} ms   "
           f"[{'PASS' if p95 <= 100 else 'MISS'}: p95 <= 100 ms]")
+    b = server_breakdown(size)
+    server = b["shade_ms"] + b["write_ms"] + b["render_encode_ms"]
+    print(f"server steps at the page's view size {size[0]}x{size[1]} (medians, this process): "
+          f"shade {b['shade_ms']:.0f} ms, colour write {b['write_ms']:.0f} ms, "
+          f"VTK render {b['render_ms']:.0f} ms, render + JPEG encode {b['render_encode_ms']:.0f} ms; "
+          f"the other ~{p50 - server:.0f} ms of p50 are scheduling, transport and decoding")
     if args.json:
         with open(args.json, "w") as f:
-            json.dump({"changes": len(lat), "p50_ms": p50, "p95_ms": p95,
+            json.dump({"changes": len(lat), "p50_ms": p50, "p95_ms": p95, "server": b,
                        "latencies_ms": lat.tolist()}, f, indent=1)
     return 0
