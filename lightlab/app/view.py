@@ -103,6 +103,7 @@ class LabView:
         self._polys = (front, back)
         self._all_faces = faces.ravel()
         self._facing_key = ()
+        self._cell_triangles = (None, None)    # per actor: its cells' mesh triangles
         self._float = np.empty((n, 3), dtype=np.float32)
         self._eye_key = None
         if self._actors is None:
@@ -201,6 +202,7 @@ class LabView:
         front, back = self._polys
         if not two:
             front.faces = self._all_faces
+            self._cell_triangles = (None, None)
             return
         P = np.asarray(self._eye[0][:, :3], dtype=np.float64)
         t = self.mesh.triangles
@@ -210,8 +212,21 @@ class LabView:
         scale = np.sqrt(np.einsum("ij,ij->i", cross, cross) * np.einsum("ij,ij->i", a, a))
         edge = np.abs(side) <= 1e-6 * scale
         faces = self._all_faces.reshape(-1, 4)
-        front.faces = faces[(side > 0) | edge].ravel()
-        back.faces = faces[(side < 0) | edge].ravel()
+        ids = (np.flatnonzero((side > 0) | edge), np.flatnonzero((side < 0) | edge))
+        front.faces = faces[ids[0]].ravel()
+        back.faces = faces[ids[1]].ravel()
+        self._cell_triangles = ids
+
+    def triangle_of_cell(self, actor, cell) -> int | None:
+        """The mesh triangle shown as cell `cell` of `actor` (one of the mesh actors)."""
+        if actor is None or cell < 0 or self._actors is None:
+            return None
+        for a, ids in zip(self._actors, self._cell_triangles):
+            if a is actor:
+                if ids is None:
+                    return cell
+                return int(ids[cell]) if cell < len(ids) else None
+        return None
 
     def colors(self):
         """The (front, back) uint8 RGB arrays currently shown."""

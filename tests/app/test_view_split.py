@@ -60,3 +60,40 @@ def test_split_follows_the_camera_and_one_sided_keeps_all():
         assert view._polys[0].n_cells == n
     finally:
         view.close()
+
+
+def test_picking_maps_split_cells_back_to_mesh_triangles():
+    """The probe's picker reports a cell of whichever actor it hit; with the split that
+    is an index into that actor's subset, mapped back to the mesh triangle under the
+    pixel (the picked point lies on that triangle, front and back actors alike)."""
+    from vtkmodules.vtkRenderingCore import vtkCellPicker
+
+    from lightlab.app import meshes
+    from lightlab.app.probe_view import pick
+    sc = scenes.build("two-side")
+    sc.mesh, sc.resolution = "open_cylinder", 24
+    mesh = meshes.builtin("open_cylinder", 24)
+    view = LabView(mesh, size=(200, 150))
+    try:
+        view.set_camera(orbit(sc.camera, 30, 35))
+        view.update(sc)
+        view.plotter.render()
+        seen = set()
+        for x in range(20, 200, 12):
+            for y in range(15, 150, 12):
+                got = pick(view, mesh, sc.scale, x, y)
+                if got is None:
+                    continue
+                vertex, tri = got
+                assert vertex in mesh.triangles[tri]
+                picker = vtkCellPicker()
+                picker.SetTolerance(0.0005)
+                picker.Pick(float(x), float(y), 0.0, view.renderer)
+                seen.add(view._actors.index(picker.GetActor()))
+                P = np.asarray(mesh.points[mesh.triangles[tri]], float) * np.asarray(sc.scale)
+                nrm = np.cross(P[1] - P[0], P[2] - P[0])
+                hit = np.asarray(picker.GetPickPosition())
+                assert abs(np.dot(hit - P[0], nrm / np.linalg.norm(nrm))) < 1e-3, (x, y, tri)
+        assert seen == {0, 1}                  # outside (front) and inside (back) both hit
+    finally:
+        view.close()
