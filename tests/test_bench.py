@@ -39,3 +39,19 @@ def test_cli_writes_json_and_rejects_bad_sizes(tmp_path, capsys):
     assert {"machine", "rows"} <= set(data) and data["rows"][0]["vertices"] == 2000
     assert main(["bench", "--sizes", "lots"]) == 2
     assert "not a vertex count: 'lots'" in capsys.readouterr().err
+
+
+def test_chunked_reference_is_the_reference(monkeypatch):
+    """The bench's truth is computed in row chunks (10M on S3 would need ~19 GB at once):
+    bit-identical to one reference call."""
+    import numpy as np
+
+    from lightlab.bench import scenes, variants
+    from lightlab.shading import reference_shade
+    monkeypatch.setattr(variants, "REFERENCE_CHUNK", 700)
+    V, N = scenes.vertices(2500)
+    for name in scenes.SCENES:
+        s = scenes.scene(name)
+        f, b = variants.chunked_reference(s, V, N)
+        r = reference_shade(s, V, N)
+        assert np.array_equal(f, r.front) and np.array_equal(b, r.back), name

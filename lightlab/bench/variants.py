@@ -88,9 +88,25 @@ def _mesa_peer():
     return _MESA["peer"]
 
 
+REFERENCE_CHUNK = 1_000_000   # rows per reference call: S3 needs ~1.9 GB per million
+
+
+def chunked_reference(state, V, N):
+    """reference_shade's (front, back) over REFERENCE_CHUNK rows at a time: the same
+    numbers (rows are independent), without ~19 GB of temporaries at 10M on S3."""
+    if len(V) <= REFERENCE_CHUNK:
+        r = reference_shade(state, V, N)
+        return r.front, r.back
+    parts = [reference_shade(state, V[i:i + REFERENCE_CHUNK], N[i:i + REFERENCE_CHUNK])
+             for i in range(0, len(V), REFERENCE_CHUNK)]
+    front = np.concatenate([p.front for p in parts])
+    back = front if all(p.back is p.front for p in parts) else np.concatenate([p.back for p in parts])
+    return front, back
+
+
 def available(mesa=True):
     from lightlab.bench.naive import naive_shade
-    vs = [Variant("reference-f64", lambda s, V, N: reference_shade(s, V, N)),
+    vs = [Variant("reference-f64", chunked_reference),
           Variant("lightlab-f32", lambda s, V, N: shade(s, V, N, dtype=np.float32)),
           Variant("lightlab-f64", lambda s, V, N: shade(s, V, N, dtype=np.float64)),
           Variant("lightlab-f32-table256",
