@@ -272,7 +272,8 @@ def make_server(scene, client_render=False, name="lightlab"):
 
     @ctrl.trigger("index_ramp_preset")
     def _index_preset(*_):
-        ci = [0.0, 160.0, 255.0]
+        from lightlab.app.scenes import INDEX_RAMP
+        ci = list(INDEX_RAMP)
         lab.merge_state({"front": {"color_indexes": ci}, "back": {"color_indexes": ci}},
                         "Colour indexes")
 

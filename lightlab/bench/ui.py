@@ -14,13 +14,10 @@ from __future__ import annotations
 import json
 import os
 import shutil
-import socket
 import subprocess
 import sys
 import tempfile
-import threading
 import time
-import urllib.request
 
 import numpy as np
 
@@ -43,12 +40,6 @@ _HOOK = """() => {
 }"""
 
 
-def _free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
 def _scene_file(folder):
     from lightlab.app.scene_model import APP_SCHEMA
     from lightlab.bench.scenes import scene
@@ -65,25 +56,9 @@ def _scene_file(folder):
 
 
 def _serve(state_file, timeout=90):
-    port = _free_port()
-    cmd = [sys.executable, "-m", "lightlab.cli", "serve", "--no-browser", "--port", str(port),
-           "--state", state_file]
-    env = {**os.environ, "PYTHONUNBUFFERED": "1"}
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
-    lines = []
-    threading.Thread(target=lambda: [lines.append(x) for x in proc.stdout], daemon=True).start()
-    url = f"http://127.0.0.1:{port}/"
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        if proc.poll() is not None:
-            raise RuntimeError("lightlab serve exited:\n" + "".join(lines))
-        try:
-            urllib.request.urlopen(url + "lightlab/health", timeout=2).read()
-            return proc, url
-        except OSError:
-            time.sleep(0.2)
-    proc.kill()
-    raise RuntimeError("lightlab serve did not come up:\n" + "".join(lines))
+    from lightlab.bench.classroom import spawn_serve
+    proc, url, _ = spawn_serve("--state", state_file, timeout=timeout)
+    return proc, url
 
 
 def _quiet(page, idle_s=0.6, timeout=10.0):
