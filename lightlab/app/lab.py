@@ -82,7 +82,6 @@ class Lab:
             if self.scene.depends_on_view():
                 self.refresh()
             else:                              # colours stand; eye-fixed gizmos still move
-                self.view.update_facing(self.scene, v)
                 self.view.update_gizmos(self.scene, v)
                 self._last_view = v
         except Exception:                      # never let a render callback kill the server

@@ -73,8 +73,8 @@ def pick(view, mesh, scale, x, y):
         picker.AddPickList(actor)
     if not picker.Pick(float(x), float(y), 0.0, view.renderer):
         return None
-    tri = view.triangle_of_cell(picker.GetActor(), int(picker.GetCellId()))
-    if tri is None or not 0 <= tri < mesh.n_triangles:
+    tri = int(picker.GetCellId())
+    if not 0 <= tri < mesh.n_triangles:
         return None
     corners = np.asarray(mesh.triangles[tri])
     world = np.asarray(mesh.points[corners], dtype=np.float64) * np.asarray(scale)

@@ -6,9 +6,7 @@ Two-sided lighting uses two actors on the same points: one culls back faces and
 shows the front colours, the other culls front faces and shows the back colours
 (VTK ignores a back-face property with scalar colours). With TWO_SIDE off, one
 actor without culling shows the front colours on every face, as GL does.
-Facing is decided by VTK from the window-space winding, as in GL (CCW = front). So
-that each triangle is rasterised once, not twice, each actor is also handed only the
-triangles that face its way for the current camera (see `_split_by_facing`).
+Facing is decided by VTK from the window-space winding, as in GL (CCW = front).
 
 MSAA and FXAA are off: a pixel is exactly the rasteriser's interpolation of the
 vertex colours (Gouraud), as in GL.
@@ -101,9 +99,6 @@ class LabView:
         back.point_data.active_scalars_name = "back_rgb"
         self.mesh = mesh
         self._polys = (front, back)
-        self._all_faces = faces.ravel()
-        self._facing_key = ()
-        self._cell_triangles = (None, None)    # per actor: its cells' mesh triangles
         self._float = np.empty((n, 3), dtype=np.float32)
         self._eye_key = None
         if self._actors is None:
@@ -168,7 +163,6 @@ class LabView:
         a, b = self._actors
         a.GetProperty().SetBackfaceCulling(two)
         b.SetVisibility(two)
-        self._split_by_facing(two, key)
         for actor in self._actors:
             actor.SetScale(*map(float, scene.scale))
         self.update_gizmos(scene, v)
@@ -177,56 +171,6 @@ class LabView:
                             "write_ms": 1e3 * (t3 - t2), "n_vertices": self.mesh.n_vertices}
         self.plan = res.plan
         return self.last_timing
-
-    def update_facing(self, scene: AppScene, view) -> None:
-        """The camera moved but the colours stand: re-split the triangles by facing."""
-        if not self._actors[1].GetVisibility():
-            return
-        v = np.asarray(view, dtype=np.float64)
-        key = (v.tobytes(), tuple(scene.scale))
-        if key != self._eye_key:
-            self._eye = scene.eye_geometry(self.mesh.points, self.mesh.normals, v, dtype=np.float32)
-            self._eye_key = key
-        self._split_by_facing(True, key)
-
-    def _split_by_facing(self, two: bool, key) -> None:
-        """Two-sided: the front actor gets the triangles facing the eye, the back actor the
-        others. A triangle is front-facing in window space iff the eye (the origin of eye
-        space) is on the side its CCW normal points to: ((b-a) x (c-a)) . (0 - a) > 0 (for a
-        perspective camera; also when clipped by the near plane). Triangles within rounding
-        of edge-on go to both actors, whose GPU culling still decides them as before."""
-        key = key if two else None
-        if key == self._facing_key:
-            return
-        self._facing_key = key
-        front, back = self._polys
-        if not two:
-            front.faces = self._all_faces
-            self._cell_triangles = (None, None)
-            return
-        P = np.asarray(self._eye[0][:, :3], dtype=np.float64)
-        t = self.mesh.triangles
-        a = P[t[:, 0]]
-        cross = np.cross(P[t[:, 1]] - a, P[t[:, 2]] - a)
-        side = -np.einsum("ij,ij->i", cross, a)
-        scale = np.sqrt(np.einsum("ij,ij->i", cross, cross) * np.einsum("ij,ij->i", a, a))
-        edge = np.abs(side) <= 1e-6 * scale
-        faces = self._all_faces.reshape(-1, 4)
-        ids = (np.flatnonzero((side > 0) | edge), np.flatnonzero((side < 0) | edge))
-        front.faces = faces[ids[0]].ravel()
-        back.faces = faces[ids[1]].ravel()
-        self._cell_triangles = ids
-
-    def triangle_of_cell(self, actor, cell) -> int | None:
-        """The mesh triangle shown as cell `cell` of `actor` (one of the mesh actors)."""
-        if actor is None or cell < 0 or self._actors is None:
-            return None
-        for a, ids in zip(self._actors, self._cell_triangles):
-            if a is actor:
-                if ids is None:
-                    return cell
-                return int(ids[cell]) if cell < len(ids) else None
-        return None
 
     def colors(self):
         """The (front, back) uint8 RGB arrays currently shown."""
