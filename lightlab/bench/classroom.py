@@ -22,7 +22,6 @@ from __future__ import annotations
 import json
 import os
 import random
-import shutil
 import socket
 import subprocess
 import sys
@@ -32,8 +31,7 @@ import urllib.request
 
 import numpy as np
 
-CHROMIUM_ARGS = ["--no-sandbox", "--disable-gpu", "--disable-background-networking",
-                 "--disable-component-update", "--disable-sync", "--no-first-run"]
+from lightlab.bench.browser import chromium_path, launch
 SLIDERS = (("l0_diffuse_1", 0.2, 0.9), ("l0_diffuse_0", 0.2, 0.9), ("lm_ambient_2", 0.0, 0.6),
            ("front_shininess", 5.0, 100.0), ("l0_pos_0", -2.0, 2.0), ("scale_1", 0.6, 1.8))
 IMAGE_JS = ("() => { const i = document.querySelector('#lightlab-view img');"
@@ -162,14 +160,6 @@ def memory_mb(pid) -> dict:
 
 
 # ---- a session page -----------------------------------------------------------------
-def chromium_path():
-    for name in ("chromium", "chromium-browser"):
-        p = shutil.which(name)
-        if p:
-            return p
-    return "/usr/bin/chromium" if os.path.exists("/usr/bin/chromium") else None
-
-
 SESSION_JS = "() => ({url: window.trame.config.sessionURL, secret: window.trame.config.secret})"
 
 
@@ -227,7 +217,7 @@ async def _bench(n_sessions, seconds, extra, progress):
     errors = report["errors"]
     try:
         async with async_playwright() as p:
-            browser = await p.chromium.launch(executable_path=chromium_path(), args=CHROMIUM_ARGS)
+            browser = await launch(p)
             pages = []
             for i in range(n_sessions):
                 ctx = await browser.new_context(viewport={"width": 1100, "height": 760})

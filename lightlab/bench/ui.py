@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import json
 import os
-import shutil
 import subprocess
 import sys
 import tempfile
@@ -21,8 +20,6 @@ import time
 
 import numpy as np
 
-CHROMIUM_ARGS = ["--no-sandbox", "--disable-gpu", "--disable-background-networking",
-                 "--disable-component-update", "--disable-sync", "--no-first-run"]
 SPHERE_RESOLUTION = 448          # (r+1)(r/2+1) - 2 = 101,248 vertices
 SLIDER = "l0_diffuse_1"          # light 0, diffuse green
 
@@ -75,12 +72,13 @@ def _quiet(page, idle_s=0.6, timeout=10.0):
 def measure(changes=60, warmup=5, progress=True):
     """Latencies in ms of `changes` slider moves (after `warmup` unmeasured ones)."""
     from playwright.sync_api import sync_playwright
-    chromium = shutil.which("chromium") or "/usr/bin/chromium"
+
+    from lightlab.bench.browser import launch
     with tempfile.TemporaryDirectory() as tmp:
         proc, url = _serve(_scene_file(tmp))
         try:
             with sync_playwright() as p:
-                browser = p.chromium.launch(executable_path=chromium, args=CHROMIUM_ARGS)
+                browser = launch(p)
                 page = browser.new_page(viewport={"width": 1280, "height": 860})
                 page.set_default_timeout(30000)
                 page.goto(url)

@@ -5,8 +5,6 @@ the playwright Python package from PyPI; playwright's own browser download is ne
 Without Chromium the browser tests skip locally and fail under CI (env CI set).
 """
 import os
-import shutil
-import socket
 import subprocess
 import urllib.request
 
@@ -14,16 +12,7 @@ import pytest
 
 from browserkit import wait_for_image  # noqa: F401  (used by the page fixture)
 
-CHROMIUM_ARGS = ["--no-sandbox", "--disable-gpu", "--disable-background-networking",
-                 "--disable-component-update", "--disable-sync", "--no-first-run"]
-
-
-def chromium_path():
-    for name in ("chromium", "chromium-browser"):
-        p = shutil.which(name)
-        if p:
-            return p
-    return "/usr/bin/chromium" if os.path.exists("/usr/bin/chromium") else None
+from lightlab.bench.browser import chromium_path, launch  # noqa: E402
 
 
 def _missing(what):
@@ -31,12 +20,6 @@ def _missing(what):
     if os.environ.get("CI"):
         pytest.fail(msg)
     pytest.skip(msg)
-
-
-def free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
 
 
 class Served:
@@ -84,7 +67,7 @@ def browser():
     if path is None:
         _missing("chromium")
     with sync_playwright() as p:
-        b = p.chromium.launch(executable_path=path, args=CHROMIUM_ARGS, timeout=20000)
+        b = launch(p, timeout=20000)
         yield b
         b.close()
 

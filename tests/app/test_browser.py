@@ -4,25 +4,12 @@ Image change threshold: a change counts when more than 1% of the view's pixels d
 by more than 8 (of 255) in some channel; "unchanged" means no pixel differs by more
 than 8 (JPEG delivery of the same frame is stable).
 """
-import io
 import time
 
-import numpy as np
-from PIL import Image
+
+from lightlab.bench.browser import changed_fraction, view_shot as shot
 
 CHANGED_FRACTION = 0.01
-LEVEL = 8
-
-
-def shot(pg):
-    png = pg.locator("#lightlab-view img").screenshot(animations="disabled")
-    return np.asarray(Image.open(io.BytesIO(png)).convert("RGB")).astype(int)
-
-
-def changed_fraction(a, b):
-    if a.shape != b.shape:
-        return 1.0
-    return float((np.abs(a - b).max(axis=2) > LEVEL).mean())
 
 
 def wait_changed(pg, before, timeout=30.0):

@@ -8,7 +8,6 @@ Thresholds:
 - probe numbers: equal to lightlab.shade's to the digits shown (half a unit of the last
   digit, plus float32 rounding).
 """
-import io
 import json
 import math
 import time
@@ -19,8 +18,10 @@ from PIL import Image
 
 import lightlab
 from lightlab.app.scene_model import AppScene
+from lightlab.bench.browser import CHANGED_LEVEL, changed_fraction, view_shot
 
-LEVEL, CHANGED = 8, 0.01
+CHANGED = 0.01
+LEVEL = CHANGED_LEVEL
 RENDER_LEVEL, RENDER_FRACTION, RENDER_MEAN = 24, 0.03, 2.0
 PANEL = {"term": 0, "probe": 1, "plots": 2, "multiples": 3, "plan": 4, "code": 5, "ab": 6}
 
@@ -40,15 +41,8 @@ def lab_page(browser, served):
 
 
 # ---- helpers --------------------------------------------------------------------------
-def shot(pg, sel="#lightlab-view img"):
-    png = pg.locator(sel).screenshot(animations="disabled")
-    return np.asarray(Image.open(io.BytesIO(png)).convert("RGB")).astype(int)
-
-
-def changed(a, b):
-    if a.shape != b.shape:
-        return 1.0
-    return float((np.abs(a - b).max(axis=2) > LEVEL).mean())
+shot = view_shot
+changed = changed_fraction
 
 
 def settle(pg, timeout=15.0):

@@ -1,12 +1,9 @@
 """Image and state helpers for the classroom browser tests (see tests/app/test_browser.py
 for the thresholds: a change is > 1% of the view's pixels off by > 8 of 255)."""
-import io
 import json
 import time
 
-import numpy as np
-from PIL import Image
-
+from lightlab.bench.browser import changed_fraction, view_shot as shot  # noqa: F401
 from lightlab.bench.classroom import IMAGE_JS, session_get, session_of, session_scene  # noqa: F401
 
 TETRA_PLY = """ply
@@ -29,18 +26,6 @@ end_header
 """
 
 CHANGED_FRACTION = 0.01
-LEVEL = 8
-
-
-def shot(pg):
-    png = pg.locator("#lightlab-view img").screenshot(animations="disabled")
-    return np.asarray(Image.open(io.BytesIO(png)).convert("RGB")).astype(int)
-
-
-def changed_fraction(a, b):
-    if a.shape != b.shape:
-        return 1.0
-    return float((np.abs(a - b).max(axis=2) > LEVEL).mean())
 
 
 def wait_changed(pg, before, timeout=20.0):

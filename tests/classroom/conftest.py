@@ -8,7 +8,7 @@ import os
 import pytest
 
 from classroom_helpers import Student
-from lightlab.bench.classroom import CHROMIUM_ARGS, chromium_path
+from lightlab.bench.browser import chromium_path, launch
 
 
 def _missing(what):
@@ -29,7 +29,7 @@ def browser():
     if path is None:
         _missing("chromium")
     with sync_playwright() as p:
-        b = p.chromium.launch(executable_path=path, args=CHROMIUM_ARGS, timeout=20000)
+        b = launch(p, timeout=20000)
         yield b
         b.close()
 
