@@ -177,5 +177,5 @@ def run(args) -> int:
         n = max(sizes)
         sections = [(f"Where the time goes ({sc}, lightlab-f32)", profile_lines(sc, n))
                     for sc in ("S1", "S3") if sc in args.scenes]
-        markdown(report, sections, args.markdown)
+        markdown(report, sections, args.markdown, args.plot)
     return 0
