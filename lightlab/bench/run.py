@@ -1,6 +1,6 @@
 """`lightlab bench`: speed against error for S1-S4, every variant in one process.
 
-Each row: Mvert/s (median of >= 5 timed runs after a warm-up), max and 99.9th
+Each row: Mvert/s (median of >= 5 timed runs after a warm-up: the run traced for peak memory), max and 99.9th
 percentile absolute error against reference-f64 on the same inputs, the fraction
 of vertices whose 8-bit colour differs, and peak traced memory of one call.
 """
@@ -79,8 +79,9 @@ class Progress:
             self.stream.write("\n")
 
 
-def _time(fn, runs):
-    fn()                                             # warm-up
+def _time(fn, runs, warm_up=True):
+    if warm_up:
+        fn()
     ts = []
     for _ in range(runs):
         t0 = time.perf_counter()
@@ -128,7 +129,8 @@ def bench(scene_names, sizes, runs=5, mesa=True, progress=True):
                 if not v.supports(state):
                     continue
                 fn = v.prepare(state, V, N)
-                t = _time(fn, runs)
+                peak = v.peak_mb(fn, _peak_mb)       # traced run, also the warm-up
+                t = _time(fn, runs, warm_up=peak is None)
                 out = v.colors(fn)
                 if v.name == "reference-f64":
                     ref = out
@@ -136,7 +138,7 @@ def bench(scene_names, sizes, runs=5, mesa=True, progress=True):
                 rows.append({"scene": name, "variant": v.name, "vertices": n,
                              "mverts_per_s": n / t / 1e6, "seconds": t,
                              "max_abs_err": e[0], "p999_abs_err": e[1], "mismatch_8bit": e[2],
-                             "peak_mb": v.peak_mb(fn, _peak_mb),
+                             "peak_mb": peak,
                              "inputs_outputs_mb": v.io_mb(V, N, out)})
     return rows
 

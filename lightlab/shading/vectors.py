@@ -57,12 +57,33 @@ def _unit3_scaled(x, y, z, d2, tmp, length):
     return x, y, z
 
 
+# x + c - c with ulp(c) = the smallest normal rounds a non-negative x below c to a
+# multiple of that normal: subnormals become 0 or the smallest normal. The change is at
+# most 2^-103 (float32) / 2^-970 (float64) in absolute value, far below any colour error.
+_FLUSH = {np.dtype(t): np.finfo(t).tiny / np.finfo(t).eps for t in (np.float32, np.float64)}
+
+
+def flush_subnormals(x):
+    """In place, for x >= 0. Subnormal floats (a high power x^s gives them: 6.5 % of
+    uniform x^100 in float32) send every later multiply and the colour matmul down a
+    slow microcode path: the matmul ran 60x slower with 30 % of them, S3 ~16 % slower."""
+    c = x.dtype.type(_FLUSH[x.dtype])
+    x += c
+    x -= c
+    return x
+
+
 def power(x, s, out, scratch):
     """out = x^s for x >= 0, s > 0 (x^0 is the caller's business); out may be x.
 
     Small integer exponents by binary exponentiation; otherwise exp(s log x), which
     is ~35x faster than numpy's float32 pow here and as accurate for x in [0, 1].
+    Subnormal results are flushed (flush_subnormals).
     """
+    return flush_subnormals(_power(x, s, out, scratch))
+
+
+def _power(x, s, out, scratch):
     s = float(s)
     if s == int(s) and 1 <= s <= 16:
         k = int(s)
