@@ -187,20 +187,22 @@ def make_server(scene, client_render=False, name="lightlab"):
             loop = asyncio.get_running_loop()
         except RuntimeError:
             return
+        pending["poll_since"] = loop.time()          # the chain runs until 5 s after this
         if pending.get("poll") is None:
-            pending["poll"] = loop.call_later(STALE_POLL_S, _poll_stale, loop.time())
+            pending["poll"] = loop.call_later(STALE_POLL_S, _poll_stale)
 
-    def _poll_stale(started):
+    def _poll_stale():
         # vtkWebApplication encodes on a worker thread and first hands out the previous frame
         # marked "stale"; trame-vtk's retry gives up after one more try (its back-off test
         # `delta >= d * (count + 1)` fails when the retry fires on time), so a busy encoder
         # could leave the page on an old picture. Ask for the finished frame -- no new
-        # render, no cache invalidation -- until none is stale or STALE_POLL_FOR_S passed.
+        # render, no cache invalidation -- until none is stale or STALE_POLL_FOR_S have
+        # passed since the last image was asked for.
         pending["poll"] = None
         try:
-            if stale_images.push() and asyncio.get_running_loop().time() - started < STALE_POLL_FOR_S:
-                pending["poll"] = asyncio.get_running_loop().call_later(
-                    STALE_POLL_S, _poll_stale, started)
+            loop = asyncio.get_running_loop()
+            if stale_images.push() and loop.time() - pending["poll_since"] < STALE_POLL_FOR_S:
+                pending["poll"] = loop.call_later(STALE_POLL_S, _poll_stale)
         except Exception:
             log.exception("stale frame poll failed")
 

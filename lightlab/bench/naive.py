@@ -3,8 +3,8 @@ numpy's default float64 — no plan, no blocking, no hard cases. Bench only, not
 
 Written the way a numpy user writes it: `@` for a dot with a fixed vector, einsum for
 row-wise dots, whole-array expressions per light. (An earlier version used
-`(a * b).sum(axis=1)` and np.linalg.norm, which are 5-10x slower here and made the
-ratios against it look better than a fair peer allows.)
+`(a * b).sum(axis=1)` and np.linalg.norm, ~3x slower per call here, which made the
+peer 2-3x slower and the ratios against it look better than a fair peer allows.)
 """
 from __future__ import annotations
 
