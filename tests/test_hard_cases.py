@@ -184,20 +184,19 @@ def test_gl_api_stores_non_finite_params_and_loader_rejects_them():
 @pytest.mark.parametrize("dt", [np.float32, np.float64])
 def test_power_leaves_no_subnormals_and_changes_nothing_visible(dt):
     """Subnormal factors make later multiplies and the colour matmul crawl; the fast
-    evaluator flushes them from x^s. The change is below 2^-103 (float32) / 2^-970
-    (float64); zero, normal results above 2^-78 (resp. 2^-970 * 2^53) and inf are exact."""
-    from lightlab.shading.vectors import flush_subnormals, power
-    fi = np.finfo(dt)
-    x = np.array([0.0, fi.smallest_subnormal, fi.tiny * 0.3, fi.tiny * 0.7, fi.tiny,
-                  fi.tiny * 3.5, 1e-30 if dt is np.float32 else 1e-300, 2.0 ** -78, 0.25,
-                  1.0, np.inf], dtype=dt)
+    evaluator flushes x^s below FLUSH_BELOW (2^-100 in float32, 2^-996 in float64). The
+    change is at most FLUSH_BELOW or one ulp; zero, 1/4, 1 and inf are exact."""
+    from lightlab.shading.vectors import FLUSH_BELOW, flush_subnormals, power
+    fi, below = np.finfo(dt), FLUSH_BELOW[np.dtype(dt)]
+    x = np.array([0.0, fi.smallest_subnormal, fi.tiny * 0.3, fi.tiny, below * 0.4, below * 0.6,
+                  below * 3.3, 1e-20, 2.0 ** -60, 0.25, 1.0, np.inf], dtype=dt)
     y = flush_subnormals(x.copy())
-    assert not np.any((y != 0) & (np.abs(y) < fi.tiny))
-    bound = 2.0 ** -103 if dt is np.float32 else 2.0 ** -970
-    assert np.all(np.abs(y[:-1].astype(float) - x[:-1].astype(float)) <= bound)
-    assert y[0] == 0 and y[-1] == np.inf and np.array_equal(y[7:], x[7:])
+    assert not np.any((y != 0) & (y < below))
+    change = np.abs(y[:-1].astype(float) - x[:-1].astype(float))
+    assert np.all(change <= np.maximum(below, fi.eps * x[:-1].astype(float)))
+    assert y[0] == 0 and y[-1] == np.inf and np.array_equal(y[-3:], x[-3:])
     base = np.random.default_rng(1).uniform(0, 1, 4096).astype(dt)
     for s in (4.0, 100.0, 128.0):
         p = power(base.copy(), s, np.empty_like(base), np.empty_like(base))
-        assert not np.any((p != 0) & (p < fi.tiny))
+        assert not np.any((p != 0) & (p < below))
         assert np.max(np.abs(p - base.astype(np.float64) ** s)) < (3e-6 if dt is np.float32 else 1e-13)

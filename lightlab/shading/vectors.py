@@ -57,16 +57,19 @@ def _unit3_scaled(x, y, z, d2, tmp, length):
     return x, y, z
 
 
-# x + c - c with ulp(c) = the smallest normal rounds a non-negative x below c to a
-# multiple of that normal: subnormals become 0 or the smallest normal. The change is at
-# most 2^-103 (float32) / 2^-970 (float64) in absolute value, far below any colour error.
-_FLUSH = {np.dtype(t): np.finfo(t).tiny / np.finfo(t).eps for t in (np.float32, np.float64)}
+# x + c - c with ulp(c) = FLUSH_BELOW rounds a non-negative x below c to a multiple of
+# FLUSH_BELOW: so no result lies in (0, FLUSH_BELOW), and its later products with
+# att * spot (>= 2^-26 in any visible term) stay normal too. The change is at most
+# FLUSH_BELOW in absolute value or one ulp relative: far below any colour error.
+FLUSH_BELOW = {np.dtype(np.float32): 2.0 ** -100, np.dtype(np.float64): 2.0 ** -996}
+_FLUSH = {t: v / np.finfo(t).eps for t, v in FLUSH_BELOW.items()}
 
 
 def flush_subnormals(x):
     """In place, for x >= 0. Subnormal floats (a high power x^s gives them: 6.5 % of
     uniform x^100 in float32) send every later multiply and the colour matmul down a
-    slow microcode path: the matmul ran 60x slower with 30 % of them, S3 ~16 % slower."""
+    slow microcode path: the matmul ran 60x slower with 30 % of them. Flushing x^s below
+    2^-100 (float32) made S3 ~16 % and then (from 2^-126) ~14 % faster, interleaved A/B."""
     c = x.dtype.type(_FLUSH[x.dtype])
     x += c
     x -= c
