@@ -1,8 +1,9 @@
 """`lightlab bench`: speed against error for S1-S4, every variant in one process.
 
-Each row: Mvert/s (median of >= 5 timed runs after a warm-up: the run traced for peak memory), max and 99.9th
-percentile absolute error against reference-f64 on the same inputs, the fraction
-of vertices whose 8-bit colour differs, and peak traced memory of one call.
+Each row: Mvert/s (median of >= 5 timed runs after a warm-up, which is the run traced
+for peak memory), max and 99.9th percentile absolute error against reference-f64 on
+the same inputs, the fraction of vertices whose 8-bit colour differs, and peak traced
+memory of one call.
 """
 from __future__ import annotations
 

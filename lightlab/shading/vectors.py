@@ -68,8 +68,8 @@ _FLUSH = {t: v / np.finfo(t).eps for t, v in FLUSH_BELOW.items()}
 def flush_subnormals(x):
     """In place, for x >= 0. Subnormal floats (a high power x^s gives them: 6.5 % of
     uniform x^100 in float32) send every later multiply and the colour matmul down a
-    slow microcode path: the matmul ran 60x slower with 30 % of them. Flushing x^s below
-    2^-100 (float32) made S3 ~16 % and then (from 2^-126) ~14 % faster, interleaved A/B."""
+    slow microcode path: the matmul ran 60x slower with 30 % of them. In interleaved
+    A/B runs on S3, flushing subnormals saved ~16 %, flushing below 2^-100 ~14 % more."""
     c = x.dtype.type(_FLUSH[x.dtype])
     x += c
     x -= c
@@ -81,7 +81,7 @@ def power(x, s, out, scratch):
 
     Small integer exponents by binary exponentiation; otherwise exp(s log x), which
     is ~35x faster than numpy's float32 pow here and as accurate for x in [0, 1].
-    Subnormal results are flushed (flush_subnormals).
+    Results below FLUSH_BELOW are rounded away (flush_subnormals).
     """
     return flush_subnormals(_power(x, s, out, scratch))
 
