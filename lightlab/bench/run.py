@@ -80,7 +80,8 @@ class Progress:
             self.stream.write("\n")
 
 
-def _time(fn, runs, warm_up=True):
+def median_seconds(fn, runs, warm_up=True):
+    """Median wall time of `runs` calls of fn (after one untimed call unless warm_up=False)."""
     if warm_up:
         fn()
     ts = []
@@ -131,7 +132,7 @@ def bench(scene_names, sizes, runs=5, mesa=True, progress=True):
                     continue
                 fn = v.prepare(state, V, N)
                 peak = v.peak_mb(fn, _peak_mb)       # traced run, also the warm-up
-                t = _time(fn, runs, warm_up=peak is None)
+                t = median_seconds(fn, runs, warm_up=peak is None)
                 out = v.colors(fn)
                 if v.name == "reference-f64":
                     ref = out

@@ -113,14 +113,9 @@ def measure(changes=60, warmup=5, progress=True):
     return out, tuple(size)
 
 
-def _median_ms(fn, runs=15):
-    fn()
-    ts = []
-    for _ in range(runs):
-        t0 = time.perf_counter()
-        fn()
-        ts.append(time.perf_counter() - t0)
-    return 1e3 * float(np.median(ts))
+def _median_ms(fn, runs):
+    from lightlab.bench.run import median_seconds
+    return 1e3 * median_seconds(fn, runs)
 
 
 def server_breakdown(size, runs=15):
@@ -144,7 +139,7 @@ def server_breakdown(size, runs=15):
             t = lab.refresh()
             shade.append(t["shade_ms"])
             write.append(t["write_ms"])
-        _median_ms(refresh, runs)
+        refresh_ms = _median_ms(refresh, runs)
         app = vtkWebApplication()
 
         def render():
@@ -158,7 +153,6 @@ def server_breakdown(size, runs=15):
             while app.GetHasImagesBeingProcessed(rw):      # the encoder thread's JPEG
                 time.sleep(0.0005)
                 app.StillRenderToBuffer(rw, 0, 100)
-        refresh_ms = _median_ms(lab.refresh, runs)
         return {"view_size": list(size), "n_vertices": lab.mesh.n_vertices,
                 "shade_ms": float(np.median(shade)), "write_ms": float(np.median(write)),
                 "render_ms": _median_ms(render, runs) - refresh_ms,
