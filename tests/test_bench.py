@@ -55,3 +55,17 @@ def test_chunked_reference_is_the_reference(monkeypatch):
         f, b = variants.chunked_reference(s, V, N)
         r = reference_shade(s, V, N)
         assert np.array_equal(f, r.front) and np.array_equal(b, r.back), name
+
+
+def test_findings_run_small_and_restore_the_flush():
+    """The microbenchmarks behind the performance notes run, and the A/B leaves the
+    shipped flush in place."""
+    from lightlab.bench import findings
+    from lightlab.shading import vectors
+    before = dict(vectors._FLUSH)
+    assert set(findings.numpy_costs(n=1000)) >= {"einsum('ij,ij->i')", "(a * b).sum(axis=1)"}
+    m = findings.subnormal_matmul(cols=4096, blocks=1)
+    assert 0.05 < m["subnormal share of uniform x^100 (float32)"] < 0.08
+    ab = findings.flush_ab(rounds=1, n=2000)
+    assert set(ab) == {"no flush", "below 2^-126", "below 2^-100 (shipped)"}
+    assert vectors._FLUSH == before

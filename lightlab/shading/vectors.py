@@ -68,8 +68,8 @@ _FLUSH = {t: v / np.finfo(t).eps for t, v in FLUSH_BELOW.items()}
 def flush_subnormals(x):
     """In place, for x >= 0. Subnormal floats (a high power x^s gives them: 6.5 % of
     uniform x^100 in float32) send every later multiply and the colour matmul down a
-    slow microcode path: the matmul ran 60x slower with 30 % of them. In interleaved
-    A/B runs on S3, flushing subnormals saved ~16 %, flushing below 2^-100 ~14 % more."""
+    slow microcode path: ~30x slower with 30 % of them. On S3, flushing subnormals saved
+    ~15 %, flushing below 2^-100 ~2 % more (`python -m lightlab.bench.findings`)."""
     c = x.dtype.type(_FLUSH[x.dtype])
     x += c
     x -= c
