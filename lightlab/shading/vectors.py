@@ -58,8 +58,8 @@ def _unit3_scaled(x, y, z, d2, tmp, length):
 
 
 # x + c - c with ulp(c) = FLUSH_BELOW rounds a non-negative x below c to a multiple of
-# FLUSH_BELOW: so no result lies in (0, FLUSH_BELOW), and its later products with
-# att * spot (>= 2^-26 in any visible term) stay normal too. The change is at most
+# FLUSH_BELOW: so no result lies in (0, FLUSH_BELOW), and a later product with att * spot
+# is subnormal only if att * spot < 2^-26 (float32), an invisible term. The change is at most
 # FLUSH_BELOW in absolute value or one ulp relative: far below any colour error.
 FLUSH_BELOW = {np.dtype(np.float32): 2.0 ** -100, np.dtype(np.float64): 2.0 ** -996}
 _FLUSH = {t: v / np.finfo(t).eps for t, v in FLUSH_BELOW.items()}
