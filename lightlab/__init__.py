@@ -1,4 +1,8 @@
 """lightlab: the classic OpenGL lighting model (glLightModel, glLight, glMaterial), exactly."""
+from lightlab.display import prefer_egl_without_display
+
+prefer_egl_without_display()       # before anything imports VTK: no X probe, no warning
+
 from lightlab.shading import reference_shade, shade
 from lightlab.state import LightingState, StateError
 

@@ -10,9 +10,10 @@ from __future__ import annotations
 import asyncio
 import ipaddress
 import logging
-import os
 import sys
 import webbrowser
+
+from lightlab.display import has_display
 
 log = logging.getLogger("lightlab.app")
 STALE_RETRY_S = 0.01      # re-ask for a frame still being encoded after this (trame-vtk: 0.5 s)
@@ -35,12 +36,6 @@ def add_arguments(p):
     from lightlab.app import classroom, files          # issue #8: allowed folders, classroom
     files.add_arguments(p)
     classroom.add_arguments(p)
-
-
-def has_display() -> bool:
-    if sys.platform in ("darwin", "win32"):
-        return True
-    return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
 
 
 def is_loopback(host: str) -> bool:

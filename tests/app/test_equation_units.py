@@ -154,17 +154,21 @@ def test_plots_move_with_their_parameter():
 
 
 # ---- code view ------------------------------------------------------------------------
-def _flat(d, out=None):
-    out = [] if out is None else out
-    items = d.values() if isinstance(d, dict) else d if isinstance(d, list) else [d]
-    for v in items:
+def _split(d, path="", numbers=None, exact=None):
+    """The scene dict's leaves by path: numbers (compared with a tolerance) and the rest
+    (strings, flags, None: compared exactly)."""
+    numbers = {} if numbers is None else numbers
+    exact = {} if exact is None else exact
+    items = d.items() if isinstance(d, dict) else enumerate(d)
+    for k, v in items:
+        where = f"{path}/{k}"
         if isinstance(v, (dict, list)):
-            _flat(v, out)
+            _split(v, where, numbers, exact)
         elif isinstance(v, (int, float)) and not isinstance(v, bool):
-            out.append(float(v))
+            numbers[where] = float(v)
         else:
-            out.append(v)
-    return out
+            exact[where] = v
+    return numbers, exact
 
 
 @pytest.mark.parametrize("which", [0, 1])
@@ -178,8 +182,11 @@ def test_code_pasted_back_gives_the_same_scene(which):
     out = codeview.apply_code(base, text)
     assert out.ok, out.message
     # world-fixed lights go back to world space by the inverse view: equal up to rounding
-    assert _flat(out.scene.eye_state().to_dict()) == pytest.approx(_flat(sc.eye_state().to_dict()),
-                                                                   rel=1e-12, abs=1e-12)
+    got_numbers, got_exact = _split(out.scene.eye_state().to_dict())
+    want_numbers, want_exact = _split(sc.eye_state().to_dict())
+    assert got_exact == want_exact and got_exact            # e.g. color_control "single"
+    assert got_numbers.keys() == want_numbers.keys()
+    assert got_numbers == pytest.approx(want_numbers, rel=1e-12, abs=1e-12)
     eye = AppScene.gl_defaults(keep=sc)                # all eye-fixed: exactly the same
     assert codeview.apply_code(eye, text).scene.eye_state().to_dict() == sc.eye_state().to_dict()
     again = codeview.apply_code(sc, text)             # pasting onto itself changes nothing
