@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 from lightlab import gl
-from lightlab.gl.code import CodeError, parse, state_from_code, to_c, to_python
+from lightlab.gl.code import CodeError, parse, read_code, state_from_code, to_c, to_python
 from lightlab.scene import default_state
 from randomstate import random_state
 
@@ -45,7 +45,7 @@ def test_c_text_looks_like_c():
     ("import os\nos.system('x')", "line 2"),
     ("glLightfv(GL_LIGHT0, GL_POSITION, __import__('os'))", "line 1"),
     ("glLightf(GL_LIGHT0, GL_NOT_A_THING, 1)", "GL_NOT_A_THING"),
-    ("glReadPixels(0, 0, 1, 1)", "glReadPixels is not one of"),
+    ("glFrobnicate(0, 0, 1, 1)", "glFrobnicate() is not a GL, GLU or GLUT call"),
 ])
 def test_parse_rejects_anything_but_gl_calls(text, where):
     with pytest.raises(CodeError) as e:
@@ -56,3 +56,9 @@ def test_parse_rejects_anything_but_gl_calls(text, where):
 def test_gl_errors_in_pasted_code_are_reported():
     with pytest.raises(CodeError, match="GL error 0x0501"):
         state_from_code("glLightf(GL_LIGHT0, GL_SPOT_CUTOFF, 95.0);")
+
+
+def test_calls_outside_lighting_are_listed_as_ignored():
+    r = read_code("glReadPixels(0, 0, 1, 1);\nglFogf(GL_FOG_DENSITY, 0.3);\nglFogf(GL_FOG_START, 1);")
+    assert r.ignored == {"glReadPixels": 1, "glFogf": 2}
+    assert "ignored: glReadPixels, glFogf x2" in r.summary()

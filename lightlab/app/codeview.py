@@ -4,7 +4,10 @@ Pure python (no trame, no VTK). The calls are `lightlab.gl.code.to_c` / `to_pyth
 the eye-space state for the current camera: every light as glLight with an identity
 modelview (P_pli, s_dli in eye coordinates). Pasted text goes through
 `lightlab.gl.code.state_from_code` (a tokenizer over whitelisted names, never eval);
-an error names the line and the scene stays as it was.
+an error names the line and the scene stays as it was. Whole functions and files are
+read (lightlab.gl.code.read_code): the state is the one at the end of the code;
+glShadeModel and glClearColor set the scene's shade model and background; calls the
+lab does not model are listed as ignored in the message.
 
 What GL code cannot say is kept from the current scene: colour-index mode (a context
 property), the man-page specular reading (not GL), the current index unless the code
@@ -17,7 +20,7 @@ from __future__ import annotations
 import numpy as np
 
 from lightlab.app.validate import Outcome
-from lightlab.gl.code import CodeError, parse, state_from_code, to_c, to_python
+from lightlab.gl.code import CodeError, read_code, to_c, to_python
 from lightlab.state import LightingState, StateError
 
 C_HEADER = ("/* lightlab: GL calls for this state. Lights in eye coordinates for the current "
@@ -38,10 +41,11 @@ def apply_code(scene, text, view=None) -> Outcome:
         return Outcome(scene, False, "GL code: paste some glXxx calls first")
     cur = scene.eye_state(view)
     try:
-        calls = parse(text)
-        got = state_from_code(text, index_mode=cur.index_mode)
+        result = read_code(text, index_mode=cur.index_mode)
     except CodeError as e:
         return Outcome(scene, False, f"GL code: {e}; nothing changed")
+    calls = [(fn, args) for _, fn, args in result.calls]
+    got = result.state
     got.specular_formula = cur.specular_formula
     if not any(fn == "glIndexf" for fn, _ in calls):
         got.current_index = cur.current_index
@@ -67,7 +71,10 @@ def apply_code(scene, text, view=None) -> Outcome:
             L.spot_direction = tuple(float(c) for c in
                                      inv[:3, :3] @ np.asarray(L.spot_direction, dtype=np.float64))
     new.state = got
+    new.shade_model = result.shade_model
+    if result.clear_color is not None:
+        new.background = tuple(result.clear_color[:3])
     for i, L in enumerate(got.lights):
         if L.spot_cutoff <= 90.0:
             new.cones[i] = L.spot_cutoff
-    return Outcome(new, True, f"GL code: applied {len(calls)} calls")
+    return Outcome(new, True, f"GL code: {result.summary()}")

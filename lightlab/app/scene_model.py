@@ -32,6 +32,7 @@ from lightlab.scene import default_state
 from lightlab.state import MAX_LIGHTS, LightingState, StateError
 
 FRAMES = ("eye", "world")
+SHADE_MODELS = ("smooth", "flat")
 SCALE_RANGE = (0.05, 10.0)
 APP_SCHEMA = 1
 
@@ -95,7 +96,9 @@ class AppScene:
 
     `state.lights[i].position` / `.spot_direction` are in the coordinates of
     `frames[i]` ("eye" or "world"). `cones[i]` is the spot cutoff the 0..90 slider
-    holds, used when "no spot" (cutoff 180) is switched off again."""
+    holds, used when "no spot" (cutoff 180) is switched off again. `shade_model` "flat"
+    colours each triangle with its provoking (last) vertex's colour (lightlab.shading.flat);
+    `background` is the clear colour pasted or run code set."""
     state: LightingState = field(default_factory=LightingState)
     frames: list = field(default_factory=lambda: ["eye"] * MAX_LIGHTS)
     scale: tuple = (1.0, 1.0, 1.0)
@@ -104,6 +107,8 @@ class AppScene:
     mesh_file: str = ""
     camera: Camera = field(default_factory=Camera)
     cones: list = field(default_factory=lambda: [45.0] * MAX_LIGHTS)
+    shade_model: str = "smooth"            # glShadeModel: "smooth" or "flat"
+    background: tuple | None = None        # glClearColor's RGB; None: the lab's own
 
     # ---- construction -------------------------------------------------------------
     @classmethod
@@ -238,7 +243,10 @@ class AppScene:
             "mesh_file": self.mesh_file,
             "camera": self.camera.to_dict(),
             "cones": list(self.cones),
+            "shade_model": self.shade_model,
         }
+        if self.background is not None:
+            d["app"]["background"] = list(self.background)
         return d
 
     @classmethod
@@ -281,6 +289,15 @@ class AppScene:
             for i, c in enumerate(sc.cones):
                 if not 0.0 <= c <= 90.0:
                     raise StateError(f"app.cones[{i}]", c, "must be in [0, 90]")
+        if "shade_model" in app:
+            if app["shade_model"] not in SHADE_MODELS:
+                raise StateError("app.shade_model", app["shade_model"], "must be smooth or flat")
+            sc.shade_model = app["shade_model"]
+        if app.get("background") is not None:
+            bg = _vector("app.background", app["background"], 3)
+            if not all(0.0 <= c <= 1.0 for c in bg):
+                raise StateError("app.background", app["background"], "must be in [0, 1]")
+            sc.background = bg
         frames = app.get("frames", ["eye"] * MAX_LIGHTS)
         if not isinstance(frames, list) or len(frames) != MAX_LIGHTS or \
                 any(f not in FRAMES for f in frames):

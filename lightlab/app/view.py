@@ -19,6 +19,7 @@ import numpy as np
 
 import lightlab
 from lightlab.app.scene_model import AppScene, Camera
+from lightlab.shading.flat import provoking_vertices
 
 BACKGROUND = (0.11, 0.11, 0.13)
 GIZMO_RADIUS = 0.04
@@ -69,6 +70,7 @@ class LabView:
         self.plotter.ren_win.SetMultiSamples(0)
         self.plotter.disable_anti_aliasing()
         self.plotter.set_background(BACKGROUND)
+        self._background = BACKGROUND
         self.renderer = self.plotter.renderer
         self._actors = None
         self._polys = None
@@ -97,6 +99,9 @@ class LabView:
         back.point_data["back_rgb"] = np.zeros((n, 3), dtype=np.uint8)
         front.point_data.active_scalars_name = "front_rgb"
         back.point_data.active_scalars_name = "back_rgb"
+        front.cell_data["front_rgb"] = np.zeros((mesh.n_triangles, 3), dtype=np.uint8)
+        back.cell_data["back_rgb"] = np.zeros((mesh.n_triangles, 3), dtype=np.uint8)
+        self._flat = False
         self.mesh = mesh
         self._polys = (front, back)
         self._float = np.empty((n, 3), dtype=np.float32)
@@ -111,7 +116,7 @@ class LabView:
         else:
             for actor, poly, name in zip(self._actors, self._polys, ("front_rgb", "back_rgb")):
                 actor.mapper.SetInputData(poly)
-                actor.mapper.SetScalarModeToUsePointFieldData()
+                actor.mapper.SetScalarModeToUsePointFieldData()      # smooth until update()
                 actor.mapper.SelectColorArray(name)
                 actor.mapper.Modified()
 
@@ -160,6 +165,11 @@ class LabView:
         write(fc, front)
         if two:
             write(bc, back)
+        self._show_flat(scene, two)
+        bg = tuple(scene.background) if getattr(scene, "background", None) else BACKGROUND
+        if bg != self._background:
+            self.plotter.set_background(bg)
+            self._background = bg
         a, b = self._actors
         a.GetProperty().SetBackfaceCulling(two)
         b.SetVisibility(two)
@@ -171,6 +181,23 @@ class LabView:
                             "write_ms": 1e3 * (t3 - t2), "n_vertices": self.mesh.n_vertices}
         self.plan = res.plan
         return self.last_timing
+
+    def _show_flat(self, scene, two):
+        """GL_FLAT: per-triangle colours of the provoking vertex (lightlab.shading.flat) as
+        cell scalars on both actors; smooth: the point scalars again."""
+        flat = getattr(scene, "shade_model", "smooth") == "flat"
+        if flat:
+            idx = provoking_vertices(self.mesh.triangles)
+            for poly, name in zip(self._polys, ("front_rgb", "back_rgb")):
+                poly.cell_data[name][...] = np.asarray(poly.point_data[name])[idx]
+        if flat != self._flat:
+            for actor, name in zip(self._actors, ("front_rgb", "back_rgb")):
+                m = actor.mapper
+                (m.SetScalarModeToUseCellFieldData if flat else
+                 m.SetScalarModeToUsePointFieldData)()
+                m.SelectColorArray(name)
+                m.Modified()
+            self._flat = flat
 
     def colors(self):
         """The (front, back) uint8 RGB arrays currently shown."""

@@ -2,14 +2,17 @@
 
 `calls_for(state)` lists (function, args) tuples; `to_c` / `to_python` print them
 (the Python runs against `lightlab.gl` and, unchanged, against PyOpenGL);
-`parse(text)` reads either form back — a small tokenizer over whitelisted names,
-never eval — and `replay(calls)` issues them on a fresh Context.
+`read_code(text)` reads either form back, and whole C or Python programs as people
+write them (lightlab.gl.code_lex / code_parse / code_run: a tokenizer and a small
+evaluator over numbers and known names, never eval); `replay(calls)` issues calls on a
+fresh Context.
 """
 from __future__ import annotations
 
-import re
+from dataclasses import dataclass
 
 from lightlab.gl import constants as C
+from lightlab.gl.code_lex import CodeError
 from lightlab.state import LightingState
 
 FUNCTIONS = {
@@ -26,14 +29,6 @@ _NAMES = {v: k for k, v in CONSTANTS.items() if k not in ("GL_TRUE", "GL_FALSE",
 _FACE = {"front": C.GL_FRONT, "back": C.GL_BACK, "front_and_back": C.GL_FRONT_AND_BACK}
 _CM = {"ambient": C.GL_AMBIENT, "diffuse": C.GL_DIFFUSE, "specular": C.GL_SPECULAR,
        "emission": C.GL_EMISSION, "ambient_and_diffuse": C.GL_AMBIENT_AND_DIFFUSE}
-
-
-class CodeError(ValueError):
-    """Unparseable GL code; names the line and the offending text."""
-
-    def __init__(self, line_no, text, why):
-        self.line_no, self.text = line_no, text
-        super().__init__(f"line {line_no}: {why}: {text.strip()!r}")
 
 
 class Const(int):
@@ -155,81 +150,59 @@ def to_python(state: LightingState) -> str:
     return "\n".join(lines) + "\n"
 
 
-# ---- parsing ---------------------------------------------------------------------
-_ARRAY = re.compile(r"^\s*(?:const\s+)?(GLfloat|GLint|GLdouble|float|int)\s+(\w+)\s*\[\s*\d*\s*\]\s*=\s*"
-                    r"\{([^}]*)\}\s*;?\s*$")
-_CALL = re.compile(r"^\s*(gl\w+)\s*\((.*)\)\s*;?\s*$")
-_NUMBER = re.compile(r"^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?[fF]?$")
-_SKIP = re.compile(r"^\s*(#|//|from\s|import\s|$)")
+# ---- reading code ------------------------------------------------------------------
+@dataclass
+class CodeResult:
+    """What a pasted text did: the final state, the calls that ran, what was ignored, the
+    draws (each with its state), the shade model and clear colour, GL errors."""
+    state: LightingState
+    calls: list                 # [(line, function, args)] of the GL calls that ran
+    ignored: dict               # function -> number of calls, not modelled by the lab
+    draws: list                 # lightlab.gl.program.Draw
+    shade_model: str            # "smooth" / "flat"
+    clear_color: tuple | None   # None: glClearColor never called
+    errors: list                # [(line, function, GL error name)]
+    python: bool
+
+    def summary(self) -> str:
+        parts = [f"applied {len(self.calls)} calls"]
+        if self.draws:
+            parts.append(f"{len(self.draws)} draw call{'s' * (len(self.draws) != 1)}")
+        if self.ignored:
+            parts.append("ignored: " + ", ".join(
+                f"{k}" + (f" x{n}" if n > 1 else "") for k, n in self.ignored.items()))
+        return "; ".join(parts)
 
 
-def _strip_comments(text):
-    text = re.sub(r"/\*.*?\*/", "", text, flags=re.S)
-    return [re.sub(r"(//|#).*$", "", line) if not re.match(r"^\s*(from|import)\s", line) else line
-            for line in text.splitlines()]
-
-
-def _split(s):
-    out, depth, cur = [], 0, ""
-    for ch in s:
-        if ch in "([{":
-            depth += 1
-        elif ch in ")]}":
-            depth -= 1
-        if ch == "," and depth == 0:
-            out.append(cur)
-            cur = ""
-        else:
-            cur += ch
-    if cur.strip():
-        out.append(cur)
-    return [p.strip() for p in out]
-
-
-def _value(tok, arrays, line_no, line):
-    if tok in CONSTANTS:
-        return CONSTANTS[tok]
-    if tok in ("True", "true"):
-        return 1
-    if tok in ("False", "false"):
-        return 0
-    if _NUMBER.match(tok):
-        t = tok.rstrip("fF")
-        return float(t) if any(c in t for c in ".eE") else int(t)
-    if tok in arrays:
-        return arrays[tok]
-    if tok[:1] in "([{" and tok[-1:] in ")]}":
-        inner = tok[1:-1]
-        inner = re.sub(r"^\s*\((?:GLfloat|GLint|float|int)\s*\[\s*\d*\s*\]\)\s*", "", inner)
-        return tuple(_value(p, arrays, line_no, line) for p in _split(inner))
-    raise CodeError(line_no, line, f"not a GL constant, number or array: {tok!r}")
+def read_code(text: str, index_mode: bool = False, strict: bool = True) -> CodeResult:
+    """Read and run C or Python GL code (lightlab.gl.code_run; never eval). Raises CodeError
+    naming the line; with `strict`, the first GL error the code sets is one too."""
+    from lightlab.gl import Context
+    from lightlab.gl.code_run import run_code
+    from lightlab.gl.program import Machine
+    m = Machine(ctx=Context(index_mode=index_mode))
+    it = run_code(text, m)
+    errors = m.errors()
+    if strict and errors:
+        line, fn, err = errors[0]
+        raise CodeError(line or 0, it.lines[line - 1] if line else fn,
+                        f"{fn} set GL error 0x{m.gl_errors[0][2]:04X} ({err}); nothing was "
+                        "applied")
+    clear = m.ctx.clear_color if "glClearColor" in {c[1] for c in it.calls} else None
+    return CodeResult(m.ctx.state(), it.calls, dict(m.ignored), m.draws, m.ctx.shade_model,
+                      clear, errors, it.py)
 
 
 def parse(text: str) -> list:
-    """[(function, args), ...] from C or Python GL calls. Raises CodeError."""
-    return [(fn, args) for _, _, fn, args in parse_lines(text)]
+    """[(function, args), ...]: the GL calls `text` makes when run. Raises CodeError."""
+    return [(fn, args) for _, fn, args in read_code(text, strict=False).calls]
 
 
 def parse_lines(text: str) -> list:
     """[(line number, line text, function, args), ...]: parse() with where each call was."""
-    if len(text) > 200_000:
-        raise CodeError(0, text[:40], "code is longer than 200,000 characters")
-    arrays, calls = {}, []
-    for k, line in enumerate(_strip_comments(text), 1):
-        if _SKIP.match(line):
-            continue
-        m = _ARRAY.match(line)
-        if m:
-            arrays[m.group(2)] = tuple(_value(p, arrays, k, line) for p in _split(m.group(3)))
-            continue
-        m = _CALL.match(line)
-        if not m:
-            raise CodeError(k, line, "not a GL call or array definition")
-        fn = m.group(1)
-        if fn not in FUNCTIONS:
-            raise CodeError(k, line, f"{fn} is not one of the lighting calls lightlab replays")
-        calls.append((k, line, fn, tuple(_value(a, arrays, k, line) for a in _split(m.group(2)))))
-    return calls
+    lines = text.split("\n")
+    return [(k, lines[k - 1] if 0 < k <= len(lines) else "", fn, args)
+            for k, fn, args in read_code(text, strict=False).calls]
 
 
 def replay(calls, ctx=None):
@@ -245,16 +218,5 @@ def replay(calls, ctx=None):
 
 
 def state_from_code(text: str, index_mode: bool = False) -> LightingState:
-    """Parse, replay on a fresh context, return its state (GL errors are reported)."""
-    from lightlab.gl import Context
-    ctx = Context(index_mode=index_mode)
-    for k, line, fn, args in parse_lines(text):      # one call at a time: name the line
-        try:
-            getattr(ctx, fn)(*args)
-        except (TypeError, ValueError) as e:
-            raise CodeError(k, line, f"bad arguments ({e})") from None
-        err = ctx.glGetError()
-        if err:
-            raise CodeError(k, line, f"the call raised GL error 0x{err:04X} "
-                                     f"({_NAMES.get(err, 'unknown')}); nothing was applied")
-    return ctx.state()
+    """Run the code on a fresh context, return its state (GL errors are reported)."""
+    return read_code(text, index_mode).state

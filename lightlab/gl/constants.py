@@ -93,3 +93,24 @@ GL_MAX_PROJECTION_STACK_DEPTH = 0x0D38
 # modes
 GL_RGBA_MODE = 0x0C31
 GL_INDEX_MODE = 0x0C30
+
+# capabilities outside lighting (glEnable accepts them; lightlab stores them, nothing more)
+GL_FOG = 0x0B60
+GL_BLEND = 0x0BE2
+GL_TEXTURE_1D = 0x0DE0
+GL_TEXTURE_2D = 0x0DE1
+GL_AUTO_NORMAL = 0x0D80
+GL_DITHER = 0x0BD0
+OTHER_CAPS = (GL_FOG, GL_BLEND, GL_TEXTURE_1D, GL_TEXTURE_2D, GL_AUTO_NORMAL, GL_DITHER,
+              0x0BC0, 0x0B90, 0x0C11, 0x0B10, 0x0B20, 0x0B41, 0x0B24, 0x0B42,   # alpha stencil
+              0x8037, 0x2A02, 0x2A01, 0x0BF2, 0x0BF1, 0x809D,      # scissor smooth stipple offset
+              0x3000, 0x3001, 0x3002, 0x3003, 0x3004, 0x3005,      # GL_CLIP_PLANE0..5
+              0x0C60, 0x0C61, 0x0C62, 0x0C63,                      # GL_TEXTURE_GEN_S..Q
+              0x0D90, 0x0D91, 0x0D92, 0x0D93, 0x0D94, 0x0D95, 0x0D96, 0x0D97, 0x0D98,   # MAP1_*
+              0x0DB0, 0x0DB1, 0x0DB2, 0x0DB3, 0x0DB4, 0x0DB5, 0x0DB6, 0x0DB7, 0x0DB8)   # MAP2_*
+
+# shade model, clear colour, viewport, display lists
+GL_COLOR_CLEAR_VALUE = 0x0C22
+GL_VIEWPORT = 0x0BA2
+GL_COMPILE = 0x1300
+GL_COMPILE_AND_EXECUTE = 0x1301

@@ -10,6 +10,7 @@ import numpy as np
 
 from lightlab.gl import constants as C
 from lightlab.gl.convert import color_to_int, float_to_int, int_to_color
+from lightlab.gl.pipeline import PipelineMixin
 from lightlab.gl.matrices import (MatrixStack, from_column_major, normal_matrix, rescale_factor,
                                   rotate, scale, translate)
 from lightlab.shading import shade
@@ -30,7 +31,8 @@ _CM_FACE = {C.GL_FRONT: "front", C.GL_BACK: "back", C.GL_FRONT_AND_BACK: "front_
 _CM_MODE = {C.GL_AMBIENT: "ambient", C.GL_DIFFUSE: "diffuse", C.GL_SPECULAR: "specular",
             C.GL_EMISSION: "emission", C.GL_AMBIENT_AND_DIFFUSE: "ambient_and_diffuse"}
 _CAPS = (C.GL_LIGHTING, C.GL_NORMALIZE, C.GL_RESCALE_NORMAL, C.GL_COLOR_MATERIAL,
-         C.GL_CULL_FACE, C.GL_DEPTH_TEST) + tuple(range(C.GL_LIGHT0, C.GL_LIGHT0 + MAX_LIGHTS))
+         C.GL_CULL_FACE, C.GL_DEPTH_TEST) + tuple(range(C.GL_LIGHT0, C.GL_LIGHT0 + MAX_LIGHTS)) \
+    + C.OTHER_CAPS                    # GL 1.x capabilities outside lighting: stored, no effect
 _PRIMITIVES = range(C.GL_POINTS, C.GL_POLYGON + 1)
 
 
@@ -41,7 +43,7 @@ def _vec(params, n, name):
     return a[:n]
 
 
-class Context:
+class Context(PipelineMixin):
     """GL 1.x default state, RGBA mode (index_mode=True: colour-index mode)."""
 
     def __init__(self, index_mode: bool = False):
@@ -57,6 +59,7 @@ class Context:
         self._normal = np.array([0.0, 0.0, 1.0])
         self._front_face = C.GL_CCW
         self._cm_face, self._cm_mode = C.GL_FRONT_AND_BACK, C.GL_AMBIENT_AND_DIFFUSE
+        self._init_pipeline()
 
     # -- errors -------------------------------------------------------------------
     def _set_error(self, err):
@@ -357,11 +360,13 @@ class Context:
         if mode not in _PRIMITIVES:
             return self._set_error(C.GL_INVALID_ENUM)
         self._in_begin = True
+        self._begin_primitive(mode)
 
     def glEnd(self):
         if not self._in_begin:
             return self._set_error(C.GL_INVALID_OPERATION)
         self._in_begin = False
+        self._end_primitive()
 
     # -- matrices -----------------------------------------------------------------------
     def _matrix_op(self, fn):
@@ -434,6 +439,7 @@ class Context:
             C.GL_RGBA_MODE: ([float(not s.index_mode)], False),
             C.GL_INDEX_MODE: ([float(s.index_mode)], False),
         }
+        table.update(self._pipeline_gets())
         if pname in table:
             v, is_color = table[pname]
             return np.asarray(v, dtype=np.float64), is_color
