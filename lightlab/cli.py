@@ -21,6 +21,7 @@ COMMANDS = {
     "lessons": ("lightlab.lessons.cli", "list, check and verify lessons"),
     "conformance": ("lightlab.conformance_report", "compare with real OpenGL, write docs/conformance.md"),
     "table": ("lightlab.table", "print lit colours of the default scene"),
+    "run": ("lightlab.app.run_program", "run a PyOpenGL program on lightlab, capture its draw calls"),
 }
 
 

@@ -1,0 +1,193 @@
+"""`lightlab run PROGRAM.py`: a PyOpenGL program run on lightlab, its draw calls captured.
+
+    lightlab run teapots.py --state-out teapots.json --render teapots.png
+
+The program runs with lightlab's GL, GLU and a GLUT stand-in in place of PyOpenGL
+(lightlab.gl.runner: reshape and one display pass, no window). Printed: one line per draw
+call (what, where, shade model, front face), the calls that were ignored, GL errors with
+their lines. `--state-out` writes {"states": [LightingState.to_dict() per draw call],
+"draws": [...], "ignored": ..., "gl_errors": ...}. `--render` draws every captured call
+into one PNG: each mesh lit by lightlab with the state of its own draw call, seen through
+the program's projection and viewport (VTK only rasterises; flat shading per triangle by
+the provoking vertex, two-sided lighting by facing, the clear colour as background).
+A program that raises: its traceback, exit status 1, no file written.
+
+This runs the user's own code with their rights: never offered by the classroom server.
+"""
+from __future__ import annotations
+
+import json
+import os
+import sys
+import tempfile
+
+import numpy as np
+
+
+def add_arguments(p):
+    p.add_argument("program", metavar="PROGRAM.py", help="a PyOpenGL program (OpenGL.GL/GLU/GLUT)")
+    p.add_argument("--render", metavar="OUT.png", help="render the captured draw calls to a PNG")
+    p.add_argument("--state-out", metavar="F.json", help="write the state at every draw call")
+    p.add_argument("--size", metavar="WxH", help="window size (default: the program's "
+                   "glutInitWindowSize, else 300x300)")
+    p.add_argument("--serve", action="store_true", help="open the lab on the draw calls "
+                   "(not available yet)")
+
+
+def _atomic_write(path, write):
+    d = os.path.dirname(os.path.abspath(path)) or "."
+    fd, tmp = tempfile.mkstemp(dir=d, prefix=".lightlab-", suffix=os.path.splitext(path)[1])
+    os.close(fd)
+    try:
+        write(tmp)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def draw_colors(d, mesh):
+    """(front, back) (N, 4) float64 lit colours of `mesh` drawn by Draw `d`."""
+    from lightlab.offscreen import eye_space
+    from lightlab.shading import shade
+    eye_p, eye_n = eye_space(mesh.points, mesh.normals, d.modelview)
+    s = d.state
+    colors = None
+    if d.colors is not None and (s.color_material.enabled or not s.lighting):
+        colors = np.asarray(d.colors, dtype=np.float64)
+    r = shade(s, eye_p, eye_n, dtype=np.float64, colors=colors)
+    return eye_p, np.asarray(r.front, dtype=np.float64), np.asarray(r.back, dtype=np.float64)
+
+
+def draw_mesh(d):
+    """(Mesh with GL's facing, i.e. triangles wound so that CCW = front for VTK) or None."""
+    from lightlab.geometry.glut import glut_mesh, primitive_mesh
+    from lightlab.geometry.mesh import Mesh
+    if d.kind == "immediate":
+        mesh, outward = primitive_mesh(d.name, d.vertices, d.normals), "ccw"
+        if mesh is None:
+            return None
+    else:
+        got = glut_mesh(d.name, d.args)
+        if got is None:
+            return None
+        mesh, outward = got
+    as_given_ccw = (outward == "ccw") == (d.front_face == "ccw")
+    if d.kind == "immediate":
+        as_given_ccw = d.front_face == "ccw"        # the program's own winding decides
+    if as_given_ccw:
+        return mesh
+    tri = mesh.triangles[:, [1, 0, 2]]              # reversed, provoking vertex still last
+    return Mesh(mesh.points, mesh.normals, tri, mesh.name)
+
+
+def render_draws(result, size):
+    """(H, W, 3) uint8 image of every draw call of a RunResult (see the module docstring);
+    also the names of the draw calls that have no mesh."""
+    import pyvista as pv
+    from vtkmodules.vtkCommonMath import vtkMatrix4x4
+
+    from lightlab.offscreen import _identity_camera, _to_u8
+    from lightlab.shading.flat import flat_colors
+    W, H = size
+    m = result.machine
+    bg = tuple(m.ctx.clear_color[:3])
+    pv.OFF_SCREEN = True
+    pl = pv.Plotter(off_screen=True, window_size=(W, H), lighting=None)
+    skipped = []
+    try:
+        pl.render_window.SetMultiSamples(0)
+        pl.disable_anti_aliasing()
+        proj = None
+        for d in result.draws:
+            mesh = draw_mesh(d)
+            if mesh is None:
+                skipped.append(d.label)
+                continue
+            proj = d.projection
+            eye_p, front, back = draw_colors(d, mesh)
+            two = bool(d.state.model.two_side and d.state.lighting)
+            flat = d.shade_model == "flat"
+            if flat:
+                front, back = flat_colors(mesh.triangles, front, back)
+            faces = np.hstack([np.full((mesh.n_triangles, 1), 3), mesh.triangles]).ravel()
+            layers = [("back", front), ("front", back)] if two else [(None, front)]
+            for culling, rgb in layers:
+                poly = pv.PolyData(eye_p.copy(), faces=faces)
+                data = poly.cell_data if flat else poly.point_data
+                data["rgb"] = _to_u8(rgb[:, :3])
+                kw = {} if culling is None else {"culling": culling}
+                a = pl.add_mesh(poly, scalars="rgb", rgb=True, lighting=False,
+                                show_scalar_bar=False, preference="cell" if flat else "point",
+                                **kw)
+                a.prop.interpolation = "flat" if flat else "gouraud"
+        pl.set_background(bg)
+        cam = pl.camera
+        _identity_camera(cam, 30.0, 0.1, 100.0)
+        if proj is not None:
+            M = vtkMatrix4x4()
+            for i in range(4):
+                for j in range(4):
+                    M.SetElement(i, j, float(proj[i, j]))
+            cam.SetExplicitProjectionTransformMatrix(M)
+            cam.SetUseExplicitProjectionTransformMatrix(True)
+        pl.camera_set = True
+        img = pl.screenshot(return_img=True, transparent_background=False)
+    finally:
+        pl.close()
+    return np.ascontiguousarray(np.asarray(img)[..., :3], dtype=np.uint8), skipped
+
+
+def _errors_text(m):
+    return [f"  line {ln}: {fn} set {err}" for ln, fn, err in m.errors()]
+
+
+def run(args) -> int:
+    from lightlab.gl.runner import ProgramError, run_program
+    size = None
+    if args.size:
+        from lightlab.app.render import parse_size
+        try:
+            size = parse_size(args.size)
+        except ValueError as e:
+            print(f"lightlab run: {e}", file=sys.stderr)
+            return 2
+    if args.serve:
+        print("lightlab run: --serve is not available yet (use --render / --state-out)",
+              file=sys.stderr)
+        return 2
+    try:
+        result = run_program(args.program, window_size=size)
+    except FileNotFoundError as e:
+        print(f"lightlab run: {e}", file=sys.stderr)
+        return 2
+    except ProgramError as e:
+        print(f"lightlab run: {args.program} raised; nothing was written.\n"
+              f"{e.traceback_text}", file=sys.stderr, end="")
+        return 1
+    m = result.machine
+    print(f"{args.program}: {len(m.draws)} draw call{'s' * (len(m.draws) != 1)}")
+    for d in m.draws:
+        print(f"  {d.label}  {d.shade_model}, front face {d.front_face}, "
+              f"{len(d.state.enabled_lights()) if d.state.lighting else 0} lights")
+    if m.ignored:
+        print("ignored: " + ", ".join(k + (f" x{n}" if n > 1 else "") for k, n in
+                                      m.ignored.items()))
+    errs = _errors_text(m)
+    if errs:
+        print("GL errors:\n" + "\n".join(errs))
+    img = None
+    if args.render:
+        img, skipped = render_draws(result, size or m.window_size)
+        if skipped:
+            print("not rendered (no mesh for them): " + ", ".join(skipped))
+    if args.state_out:
+        text = json.dumps(result.to_dict(), indent=1)
+        _atomic_write(args.state_out, lambda p: open(p, "w", encoding="utf-8").write(text))
+        print(f"wrote {args.state_out} ({len(m.draws)} states)")
+    if img is not None:
+        from PIL import Image
+        _atomic_write(args.render, lambda p: Image.fromarray(img).save(p, format="PNG"))
+        print(f"wrote {args.render} ({img.shape[1]}x{img.shape[0]})")
+    return 0

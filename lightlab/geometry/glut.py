@@ -1,0 +1,94 @@
+"""Meshes for what a GL program draws: the GLUT / GLU solids and glBegin/glEnd primitives.
+
+- glutSolidTeapot(size): the lab's Bezier teapot placed as GLUT places Newell's data
+  (scale 0.5 * size, lifted by -1.5 before the y-up turn), so the spout tip is at
+  x = 1.717 * size. GLUT's teapot patches are wound clockwise (programs call
+  glFrontFace(GL_CW) around it): `outward_winding` is "cw" for it, "ccw" for the rest.
+- glutSolidSphere / gluSphere(radius), glutSolidTorus(inner, outer) (axis z, as GLUT),
+  glutSolidCube(size); the lab's own tessellation (not GLUT's slices and stacks).
+- Other solids (cone, cylinder, the platonic solids, disks) have no mesh here: None.
+- `primitive_mesh(mode, ...)`: GL_TRIANGLES / _STRIP / _FAN, GL_QUADS / _QUAD_STRIP and
+  GL_POLYGON split into triangles whose LAST vertex is GL's provoking vertex for flat
+  shading (section 2.13.7: the last vertex of a triangle or quad, vertex 2i+3 of a quad
+  strip's quad, the FIRST vertex of a polygon), windings kept.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .mesh import Mesh
+from .shapes import sphere, torus
+from .teapot_mesh import _CENTRE, _SCALE, _Z_TO_Y, teapot
+
+
+def _teapot(size):
+    m = teapot()
+    k = 0.5 * size / _SCALE
+    centre = 0.5 * size * (_Z_TO_Y @ (_CENTRE - np.array([0.0, 0.0, 1.5])))
+    return Mesh(m.points * k + centre, m.normals, m.triangles, "glutSolidTeapot")
+
+
+def _cube(size):
+    h = 0.5 * size
+    pts, nrm, tri = [], [], []
+    for axis in range(3):
+        for sign in (1.0, -1.0):
+            n = np.zeros(3)
+            n[axis] = sign
+            u, v = np.roll(np.eye(3), 1, axis=0)[axis], np.roll(np.eye(3), 2, axis=0)[axis]
+            if sign > 0:                   # u x v = n: counter-clockwise seen from outside
+                u, v = v, u
+            base = len(pts)
+            for a, b in ((-1, -1), (1, -1), (1, 1), (-1, 1)):
+                pts.append(h * (n + a * u + b * v))
+                nrm.append(n)
+            tri += [(base, base + 1, base + 2), (base, base + 2, base + 3)]
+    return Mesh(np.array(pts), np.array(nrm), np.array(tri), "glutSolidCube")
+
+
+def glut_mesh(name: str, args: dict):
+    """(Mesh in the program's object space, outward winding "ccw"/"cw") or None."""
+    kind = name.replace("glutSolid", "").replace("glutWire", "").replace("glu", "")
+    if kind == "Teapot":
+        return _teapot(float(args["size"])), "cw"
+    if kind == "Sphere":
+        m = sphere(24)
+        r = float(args["radius"])
+        return Mesh(m.points * r, m.normals, m.triangles, name), "ccw"
+    if kind == "Torus":
+        inner, outer = float(args["inner_radius"]), float(args["outer_radius"])
+        if not 0 < inner < outer:
+            return None
+        m = torus(32, major=outer, minor=inner)
+        turn = np.array([[1.0, 0, 0], [0, 0, -1.0], [0, 1.0, 0]])     # axis y -> z (GLUT's)
+        return Mesh(m.points @ turn.T, m.normals @ turn.T, m.triangles, name), "ccw"
+    if kind == "Cube":
+        return _cube(float(args["size"])), "ccw"
+    return None
+
+
+def primitive_mesh(mode: str, vertices, normals):
+    """The Mesh of a glBegin(mode)..glEnd (its points are the vertices), or None for points
+    and lines. Vertices are (N, 4) object-space, divided by w."""
+    v = np.asarray(vertices, dtype=np.float64)
+    n = len(v)
+    idx = []
+    if mode == "GL_TRIANGLES":
+        idx = [(i, i + 1, i + 2) for i in range(0, n - 2, 3)]
+    elif mode == "GL_TRIANGLE_STRIP":
+        idx = [(i, i + 1, i + 2) if i % 2 == 0 else (i + 1, i, i + 2) for i in range(n - 2)]
+    elif mode == "GL_TRIANGLE_FAN":
+        idx = [(0, i + 1, i + 2) for i in range(n - 2)]
+    elif mode == "GL_QUADS":
+        for i in range(0, n - 3, 4):
+            idx += [(i, i + 1, i + 3), (i + 1, i + 2, i + 3)]
+    elif mode == "GL_QUAD_STRIP":
+        for i in range(0, n - 3, 2):
+            idx += [(i, i + 1, i + 3), (i + 2, i, i + 3)]
+    elif mode == "GL_POLYGON":
+        idx = [(i, i + 1, 0) for i in range(1, n - 1)]
+    if not idx:
+        return None
+    pts = v[:, :3] / v[:, 3:4]
+    return Mesh(pts, np.asarray(normals, dtype=np.float64), np.array(idx, dtype=np.int64),
+                f"glBegin({mode})")
