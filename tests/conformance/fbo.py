@@ -83,8 +83,9 @@ class MesaImage:
         self.W, self.H = int(size[0]), int(size[1])
 
     def render(self, state, mesh, *, modelview, fovy=30.0, clipping_range=(0.1, 100.0),
-               background=(0.0, 0.0, 0.0)):
-        """(H, W, 3) uint8 image of `mesh` under `state` (row 0 = top)."""
+               background=(0.0, 0.0, 0.0), flat=False):
+        """(H, W, 3) uint8 image of `mesh` under `state` (row 0 = top); flat=True draws with
+        glShadeModel(GL_FLAT)."""
         g = self.g
         gl = mesa_mod._CTX["GL"]
         W, H = self.W, self.H
@@ -115,7 +116,7 @@ class MesaImage:
             gl.glDisable(gl.GL_CULL_FACE)
             gl.glDisable(gl.GL_BLEND)
             gl.glDisable(gl.GL_COLOR_MATERIAL)
-            gl.glShadeModel(gl.GL_SMOOTH)
+            gl.glShadeModel(gl.GL_FLAT if flat else gl.GL_SMOOTH)
             gl.glPolygonMode(gl.GL_FRONT_AND_BACK, gl.GL_FILL)
             gl.glFrontFace(gl.GL_CCW)
             gl.glEnable(gl.GL_DEPTH_TEST)
