@@ -22,6 +22,13 @@ _FUNCTIONS = [
     "glMatrixMode", "glLoadIdentity", "glLoadMatrixf", "glMultMatrixf",
     "glTranslatef", "glRotatef", "glScalef", "glPushMatrix", "glPopMatrix",
     "glBegin", "glEnd",
+    # lightlab.gl.pipeline: shade model, clear colour, viewport, projections, double forms
+    "glShadeModel", "glClearColor", "glClear", "glFlush", "glFinish", "glViewport",
+    "glOrtho", "glFrustum", "glTranslated", "glRotated", "glScaled", "glLoadMatrixd",
+    "glMultMatrixd", "glNormal3d", "glNormal3fv", "glNormal3dv", "glColor3d", "glColor4d",
+    "glColor3fv", "glColor4fv", "glColor3dv", "glColor4dv", "glColor3ub", "glColor4ub",
+    "glVertex2f", "glVertex3f", "glVertex4f", "glVertex2d", "glVertex3d", "glVertex4d",
+    "glVertex2fv", "glVertex3fv", "glVertex4fv", "glVertex2dv", "glVertex3dv", "glVertex4dv",
 ]
 
 
