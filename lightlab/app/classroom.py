@@ -141,6 +141,9 @@ def session_command(args) -> list:
            "--linger", str(args.linger), "--max-file-mb", f"{args.max_file_mb:g}"]
     for d in args.data_dirs_resolved:
         cmd += ["--data-dir", str(d)]
+    folder = getattr(args, "lessons_folder", None)
+    if folder is not None and folder.source != "shipped":    # --lessons or $LIGHTLAB_LESSONS
+        cmd += ["--lessons", str(folder.path)]
     if args.state:
         cmd += ["--state", os.path.abspath(args.state)]
     if args.mesh:
@@ -342,7 +345,7 @@ def run(args) -> int:
               "seconds", file=sys.stderr)
         return 2
     try:
-        pol = files.make_policy(args.data_dir, None, args.max_file_mb)
+        pol = files.policy_from_args(args)              # also checks --lessons
         args.data_dirs_resolved = pol.data_dirs
         from lightlab.app.serve import build_scene
         build_scene(args)                              # a bad --state fails here, not per student

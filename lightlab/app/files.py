@@ -6,8 +6,8 @@ symbolic link, it is a regular file inside one of the folders it was given:
 
 - mesh and state files: the `--data-dir` folders (repeatable; default: the current
   directory when the server started);
-- lesson files: the lessons folder (`$LIGHTLAB_LESSONS` or the source tree's
-  `lessons/`) and the data folders.
+- lesson files: the lessons folder (`--lessons DIR`, else `$LIGHTLAB_LESSONS`, else the
+  lessons shipped with lightlab) and the data folders.
 
 A relative name is looked up in those folders in order; an absolute name must lie in
 one. Anything else is refused *before* the file is opened or even looked at (the
@@ -72,8 +72,11 @@ def make_policy(data_dirs=None, lesson_dirs=None, max_file_mb=DEFAULT_MESH_MB) -
     if not data_dirs:
         data_dirs = [os.getcwd()]
     if lesson_dirs is None:
-        from lightlab.lessons.loader import default_folder
-        lesson_dirs = [d for d in [default_folder()] if Path(d).is_dir()]
+        from lightlab.lessons.folders import LessonFolderError, default_folder
+        try:
+            lesson_dirs = [d for d in [default_folder()] if Path(d).is_dir()]
+        except LessonFolderError:
+            lesson_dirs = []
     try:
         mb = float(max_file_mb)
     except (TypeError, ValueError):
@@ -90,9 +93,18 @@ def configure(policy: Policy | None) -> None:
     _POLICY = policy
 
 
+def policy_from_args(args) -> Policy:
+    """The Policy of `serve`'s arguments; also sets `args.lessons_folder` (a LessonFolder:
+    `--lessons`, else $LIGHTLAB_LESSONS, else the shipped set). ValueError naming the
+    flag and value for a bad folder."""
+    from lightlab.lessons.folders import resolve
+    args.lessons_folder = resolve(getattr(args, "lessons", None))
+    return make_policy(getattr(args, "data_dir", None) or None, [args.lessons_folder.path],
+                       getattr(args, "max_file_mb", DEFAULT_MESH_MB))
+
+
 def configure_from_args(args) -> Policy:
-    pol = make_policy(getattr(args, "data_dir", None) or None, None,
-                      getattr(args, "max_file_mb", DEFAULT_MESH_MB))
+    pol = policy_from_args(args)
     configure(pol)
     return pol
 
@@ -106,6 +118,9 @@ def add_arguments(p) -> None:
                    help="a folder the browser may load mesh and state files from (repeatable; "
                         "default: the current directory). Nothing outside these folders and "
                         "the lessons folder is ever read on a browser's request")
+    p.add_argument("--lessons", metavar="DIR",
+                   help="the lesson folder of the Lessons panel (default: $LIGHTLAB_LESSONS if "
+                        "set, else the lessons shipped with lightlab)")
     p.add_argument("--max-file-mb", type=float, default=DEFAULT_MESH_MB, metavar="MB",
                    help=f"largest mesh file a browser may load (default {DEFAULT_MESH_MB} MiB)")
 

@@ -3,6 +3,8 @@
 Layout (`body()`, a section of the left drawer) and bindings (`attach(server, lab)`,
 called by serve.make_server after ui.build). The logic is lightlab.app.lesson_state.
 
+- the folder it reads (`lesson_folder`: `serve --lessons DIR`, $LIGHTLAB_LESSONS or
+  the shipped set) is written under the lesson menu;
 - choose a lesson (`lightlab.lessons.load_all()`), read its text (Markdown -> HTML),
   choose a task, read its prompt;
 - "Start" applies the lesson's start state with its mesh, resolution and camera;
@@ -41,6 +43,9 @@ def body():
     with html.Div(id="lesson-panel"):
         v3.VSelect(v_model=("lesson_slug", None), items=("lesson_items", []), label="Lesson",
                    density="compact", hide_details=True, id="select-lesson", clearable=True)
+        html.Div("{{ lesson_folder }}", id="lesson-folder", classes="text-caption mt-1",
+                 style="overflow-wrap: anywhere;",
+                 title="another folder: lightlab serve --lessons DIR (or $LIGHTLAB_LESSONS)")
         html.Div("{{ (lesson_progress && lesson_progress[lesson_slug] || []).length }} of "
                  "{{ lesson_tasks.length }} tasks solved (kept in this browser)",
                  v_if="lesson_slug", classes="text-caption mt-1", id="lesson-progress")
@@ -105,7 +110,8 @@ def attach(server, lab, folder=None) -> LessonSession:
             if message:
                 state.message, state.message_kind = message, kind
 
-    state.update({"lesson_items": ses.items(), "lesson_progress": {}, **ses.values()})
+    state.update({"lesson_items": ses.items(), "lesson_folder": ses.folder_text(),
+                  "lesson_progress": {}, **ses.values()})
 
     @state.change("lesson_slug")
     def _pick(lesson_slug=None, **_):

@@ -24,6 +24,8 @@ import html
 import json
 import re
 
+from pathlib import Path
+
 import numpy as np
 
 from lightlab import lessons as L
@@ -118,8 +120,16 @@ class LessonSession:
     """The lesson panel's model. Every method returns None or a message; none raises."""
 
     def __init__(self, folder=None):
+        """`folder`: a LessonFolder, a path, or None (lightlab.lessons.folders.resolve())."""
+        from lightlab.lessons.folders import LessonFolder, LessonFolderError, resolve
         self.errors = []
-        self.lessons = L.load_all(folder, errors=self.errors)
+        try:
+            self.folder = folder if isinstance(folder, LessonFolder) else \
+                resolve(folder) if folder is None else LessonFolder(Path(folder), "")
+        except LessonFolderError as e:
+            self.folder = None
+            self.errors.append(e)
+        self.lessons = [] if self.folder is None else L.load_all(self.folder.path, errors=self.errors)
         self.lesson = None
         self.task = 0
         self.hints = 0
@@ -128,6 +138,15 @@ class LessonSession:
         self.calls_text = ""
 
     # ---- choosing ----
+    def folder_text(self) -> str:
+        """Where the lessons come from, for the panel (with the reason if there are none)."""
+        if self.folder is None:
+            return f"No lessons: {self.errors[0]}"
+        n = len(self.lessons)
+        if not n and self.errors:
+            return f"No lessons from {self.folder.describe()}: {self.errors[0]}"
+        return f"{n} lesson{'s' * (n != 1)} from {self.folder.describe()}"
+
     def items(self) -> list:
         return [{"title": f"{x.number:02d} · {x.title}", "value": x.slug} for x in self.lessons]
 

@@ -90,7 +90,7 @@ def run(args) -> int:
     if not is_loopback(args.host):
         print(f"lightlab serve: warning: binding to {args.host}, not a loopback address: anyone who "
               "can reach it can use the lab (there is no authentication)", file=sys.stderr)
-    server = make_server(scene, client_render=args.client_render)
+    server = make_server(scene, client_render=args.client_render, lessons=args.lessons_folder)
     open_it = not args.no_browser and has_display()
 
     def ready(**_):
@@ -118,8 +118,9 @@ def _url_host(host):
     return f"[{host}]" if ":" in host else host
 
 
-def make_server(scene, client_render=False, name="lightlab"):
-    """The trame server with the lab on it (not started)."""
+def make_server(scene, client_render=False, name="lightlab", lessons=None):
+    """The trame server with the lab on it (not started). `lessons`: the Lessons panel's
+    folder (a LessonFolder or a path; default: lightlab.lessons.folders.resolve())."""
     from trame.app import get_server
 
     from lightlab.app import ui
@@ -332,7 +333,7 @@ def make_server(scene, client_render=False, name="lightlab"):
     from lightlab.app.equation import attach      # issue #6: term views, probe, plots, code, A/B
     attach(server, lab)
     from lightlab.app import lesson_panel         # issue #7: the lesson panel
-    lesson_panel.attach(server, lab)
+    lesson_panel.attach(server, lab, lessons)
     return server
 
 

@@ -207,7 +207,8 @@ def run(args) -> int:
     except ValueError as e:
         print(f"lightlab session: {e}", file=sys.stderr, flush=True)
         return 2
-    server = serve.make_server(scene, client_render=args.client_render)
+    server = serve.make_server(scene, client_render=args.client_render,
+                               lessons=args.lessons_folder)
     attach(server, args.secret, args.idle_timeout)
     argv, sys.argv = sys.argv, [sys.argv[0], "--authKey", args.secret, "--no-http"]
     try:

@@ -1,4 +1,7 @@
-"""`lightlab lessons list | show | check | verify | solution`.
+"""`lightlab lessons list | show | check | verify | solution | folder`.
+
+The lesson folder: `--lessons DIR` (alias `--dir`), else $LIGHTLAB_LESSONS, else the
+lessons shipped with lightlab (lightlab.lessons.folders).
 
 Exit codes: check 0 iff every checked task passes, 1 if some fail; verify 0 iff every
 solution passes and every start fails, 1 otherwise; 2 for an unusable lesson, answer
@@ -13,16 +16,19 @@ import sys
 from lightlab.lessons.answer import load_answer
 from lightlab.lessons.checker import check
 from lightlab.lessons.errors import AnswerError, LessonError
-from lightlab.lessons.loader import default_folder, find, load_all
+from lightlab.lessons.folders import ENV_FOLDER, LessonFolderError, resolve
+from lightlab.lessons.loader import find, load_all
 from lightlab.lessons.verify import verify
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     common = argparse.ArgumentParser(add_help=False)
-    common.add_argument("--dir", default=None, metavar="FOLDER",
-                        help=f"lesson folder (default: $LIGHTLAB_LESSONS or {default_folder()})")
+    common.add_argument("--lessons", "--dir", dest="dir", default=None, metavar="DIR",
+                        help=f"lesson folder (default: ${ENV_FOLDER} if set, else the lessons "
+                             "shipped with lightlab; `lightlab lessons folder` prints it)")
     common.add_argument("--json", action="store_true", help="machine-readable JSON output")
-    sub = parser.add_subparsers(dest="lessons_cmd", metavar="{list,show,check,verify,solution}")
+    sub = parser.add_subparsers(dest="lessons_cmd",
+                                metavar="{list,show,check,verify,solution,folder}")
     sub.add_parser("list", parents=[common], help="list the lessons")
     p = sub.add_parser("show", parents=[common], help="print a lesson: text, tasks, hints")
     p.add_argument("lesson", help="id, number, NN-slug or path of a lesson file")
@@ -38,6 +44,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     p = sub.add_parser("solution", parents=[common],
                        help="print the reference solutions of a lesson as an answer file")
     p.add_argument("lesson", help="id, number, NN-slug or path of a lesson file")
+    sub.add_parser("folder", parents=[common],
+                   help="print the lesson folder in use (copy it to start your own)")
     parser.set_defaults(lessons_parser=parser)
 
 
@@ -50,12 +58,14 @@ def _list(args) -> int:
     errors = []
     lessons = load_all(args.dir, errors=errors)
     if args.json:
-        print(json.dumps({"lessons": [L.summary_dict() for L in lessons],
+        print(json.dumps({"folder": str(args.folder.path), "folder_source": args.folder.source,
+                          "lessons": [L.summary_dict() for L in lessons],
                           "errors": [str(e) for e in errors]}, indent=2, ensure_ascii=False))
     else:
         for L in lessons:
             print(f"{L.slug:<28} {L.title}  ({len(L.tasks)} task{'s' * (len(L.tasks) != 1)})")
             print(f"{'':<28} concepts: {', '.join(L.concept_names)}")
+        print(f"{len(lessons)} lessons in {args.folder.describe()}")
         for e in errors:
             print(f"ERROR {e}", file=sys.stderr)
     return 2 if errors else 0
@@ -124,14 +134,28 @@ def _solution(args) -> int:
     return 0
 
 
+def _folder(args) -> int:
+    f = args.folder
+    if args.json:
+        print(json.dumps({"path": str(f.path), "source": f.source}))
+    else:
+        print(f.path)
+    return 0
+
+
 def run(args) -> int:
     cmd = getattr(args, "lessons_cmd", None)
     if cmd is None:
         args.lessons_parser.print_help()
         return 2
     try:
+        args.folder = resolve(args.dir)
+    except LessonFolderError as e:
+        return _err(str(e))
+    args.dir = args.folder.path
+    try:
         return {"list": _list, "show": _show, "check": _check, "verify": _verify,
-                "solution": _solution}[cmd](args)
+                "solution": _solution, "folder": _folder}[cmd](args)
     except (LessonError, AnswerError) as e:
         return _err(str(e))
     except KeyError as e:

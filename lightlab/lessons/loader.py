@@ -17,6 +17,7 @@ from lightlab.geometry import DEFAULT_RESOLUTIONS, RESOLUTION_RANGES
 from lightlab.lessons import paths as P
 from lightlab.lessons.compare import fmt
 from lightlab.lessons.errors import LessonError
+from lightlab.lessons.folders import ENV_FOLDER, default_folder  # noqa: F401 (re-exported)
 from lightlab.lessons.glcalls import (ERROR_NAMES, FUNCTIONS, CallError, parse_calls,
                                       parse_get, replay, _scalar)
 from lightlab.lessons.model import (AGGREGATIONS, COORDINATES, MEASURES, OPS, SIDES, STATE_BASES,
@@ -35,18 +36,9 @@ FILTER_OF = COORDINATES + ("normal_dot",)
 _QUANTITY = re.compile(r"(?P<src>color|unclamped|emission|scene_ambient|d|s|"
                        r"light[0-7]\.(?:ambient|diffuse|specular|attenuation|spot))"
                        r"(?:\.(?P<comp>r|g|b|a|max|min|sum|index))?")
-ENV_FOLDER = "LIGHTLAB_LESSONS"
 
 _TOP_REQUIRED = ("id", "title", "concepts", "text", "scene", "start", "tasks")
 _TOP_OPTIONAL = ("summary", "probes", "regions")
-
-
-def default_folder() -> Path:
-    """$LIGHTLAB_LESSONS if set, else the `lessons/` folder of the source tree."""
-    env = os.environ.get(ENV_FOLDER)
-    if env:
-        return Path(env)
-    return Path(__file__).resolve().parents[2] / "lessons"
 
 
 def _key(base: str, k) -> str:

@@ -1,0 +1,91 @@
+"""Which lesson folder is read: `--lessons DIR`, else `$LIGHTLAB_LESSONS`, else the shipped set.
+
+The shipped lessons are the repository's top-level `lessons/` folder, installed as the
+package `lightlab.lessons_data` (pyproject.toml's package-dir; an editable install maps
+it to the checkout's folder). They are found with importlib.resources. Only when that
+package cannot be imported -- lightlab run straight from a source checkout on
+PYTHONPATH, or an editable install made before the package existed -- is the checkout's
+own `lessons/` used, and only if the folder above the imported `lightlab` is a lightlab
+checkout (its pyproject.toml names the package).
+"""
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+
+ENV_FOLDER = "LIGHTLAB_LESSONS"
+SHIPPED_PACKAGE = "lightlab.lessons_data"
+FLAG = "--lessons"
+
+
+class LessonFolderError(ValueError):
+    """A lesson folder that cannot be used; the message names where it came from."""
+
+
+@dataclass(frozen=True)
+class LessonFolder:
+    path: Path
+    source: str          # "--lessons", "$LIGHTLAB_LESSONS", "shipped" or "" (a path given in code)
+
+    def describe(self) -> str:
+        how = {"shipped": "the lessons shipped with lightlab"}.get(self.source, self.source)
+        return f"{self.path} ({how})" if how else str(self.path)
+
+
+def shipped_folder() -> Path:
+    """The folder of the shipped lessons (LessonFolderError if it is not installed)."""
+    try:
+        where = resources.files(SHIPPED_PACKAGE)
+    except ModuleNotFoundError:
+        where = _checkout_lessons()
+    if not isinstance(where, Path) or not where.is_dir():
+        raise LessonFolderError(
+            f"the shipped lessons are not on the file system ({where}); reinstall lightlab "
+            f'(pip install "lightlab[app]") or give a folder with {FLAG} DIR or ${ENV_FOLDER}')
+    return where
+
+
+def _checkout_lessons():
+    top = resources.files("lightlab").parent
+    meta = top / "pyproject.toml"
+    try:
+        ours = 'name = "lightlab"' in meta.read_text(encoding="utf-8")
+    except OSError:
+        ours = False
+    if ours and (top / "lessons").is_dir():
+        return top / "lessons"
+    raise LessonFolderError(
+        f"the shipped lessons are missing (no package {SHIPPED_PACKAGE}): reinstall lightlab "
+        f'(pip install "lightlab[app]") or give a folder with {FLAG} DIR or ${ENV_FOLDER}')
+
+
+def default_folder() -> Path:
+    """$LIGHTLAB_LESSONS if set (not checked here), else the shipped lessons."""
+    env = os.environ.get(ENV_FOLDER)
+    return Path(env) if env else shipped_folder()
+
+
+def resolve(arg=None, flag: str = FLAG) -> LessonFolder:
+    """The lesson folder to read, checked: `arg` (given as `flag`), else $LIGHTLAB_LESSONS,
+    else the shipped set. LessonFolderError, naming the flag or variable and the value, if
+    it is not a folder or holds no lesson file (*.toml)."""
+    if arg is not None and str(arg) != "":
+        raw, source = str(arg), flag
+    elif os.environ.get(ENV_FOLDER):
+        raw, source = os.environ[ENV_FOLDER], f"${ENV_FOLDER}"
+    else:
+        return LessonFolder(shipped_folder(), "shipped")
+    path = Path(os.path.expanduser(raw))
+    if not path.exists():
+        raise LessonFolderError(f"{source} {raw!r}: no such folder")
+    if not path.is_dir():
+        raise LessonFolderError(f"{source} {raw!r}: not a folder")
+    try:
+        has_lessons = any(p.is_file() for p in path.glob("*.toml"))
+    except OSError as e:
+        raise LessonFolderError(f"{source} {raw!r}: cannot be read ({e.strerror})") from None
+    if not has_lessons:
+        raise LessonFolderError(f"{source} {raw!r}: no lesson files (NN-slug.toml) in it")
+    return LessonFolder(path.resolve(), source)
