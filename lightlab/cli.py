@@ -47,7 +47,32 @@ def main(argv=None) -> int:
     if not argv or argv[0].startswith("-") and argv[0] not in ("-h", "--help"):
         argv = [("serve" if "serve" in mods else "table")] + argv
     args = p.parse_args(argv)
-    return int(mods[args.cmd].run(args) or 0)
+    try:
+        return int(mods[args.cmd].run(args) or 0)
+    except ModuleNotFoundError as e:
+        extra = install_hint(e.name)
+        if extra is None:
+            raise
+        print(f"lightlab {args.cmd}: needs the {e.name.split('.')[0]!r} package: "
+              f"{extra}", file=sys.stderr)
+        return 2
+
+
+# What a missing package is part of: the lab's stack ([app]) or the test tools ([test]).
+APP_PACKAGES = {"trame", "trame_client", "trame_server", "trame_vuetify", "trame_vtk",
+                "trame_pyvista", "pyvista", "vtk", "vtkmodules", "wslink", "aiohttp", "PIL",
+                "matplotlib"}
+TEST_PACKAGES = {"OpenGL", "playwright", "pytest", "hypothesis"}
+
+
+def install_hint(module_name):
+    """The pip command that installs a missing module's extra, or None if it is not ours."""
+    top = (module_name or "").split(".")[0]
+    if top in APP_PACKAGES:
+        return 'pip install "lightlab[app]"'
+    if top in TEST_PACKAGES:
+        return 'pip install "lightlab[test]"'
+    return None
 
 
 if __name__ == "__main__":

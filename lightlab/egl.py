@@ -13,7 +13,7 @@ import sys
 _CTX = {}
 
 INSTALL_HINT = ("needs Mesa EGL and PyOpenGL: apt-get install libegl1 libegl-mesa0 "
-                "libgl1-mesa-dri; pip install PyOpenGL")
+                "libgl1-mesa-dri; pip install \"lightlab[test]\" (PyOpenGL)")
 
 
 def gl_context():

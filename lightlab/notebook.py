@@ -91,5 +91,5 @@ def show(state=None, scene=None, *, mesh=None, resolution=None, size=(800, 600),
     except ImportError as e:
         warnings.warn(f"lightlab.show: pyvista's {jupyter_backend!r} Jupyter backend is not "
                       f"available ({e}); showing a static image instead (pip install "
-                      f"'lightlab[app]' for the interactive view)", UserWarning, stacklevel=2)
+                      f'"lightlab[app]" for the interactive view)', UserWarning, stacklevel=2)
         return plotter.show(jupyter_backend="static", **show_kwargs)

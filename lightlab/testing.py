@@ -22,7 +22,7 @@ In regenerate mode every `assert_render_matches` writes its reference (creating 
 folder) and passes. Without it a missing reference is a failure that says how to
 create it. The option comes from this module as a pytest plugin, registered by the
 `pytest11` entry point in lightlab's pyproject.toml: it is there once lightlab is
-installed (`pip install -e .` also does it); without an install, add
+installed (`pip install "lightlab[test]"`; an editable install also does it); without an install, add
 `-p lightlab.testing` to the command line or `pytest_plugins = ["lightlab.testing"]`
 to your top-level conftest.py. The environment variable always works.
 

@@ -307,8 +307,13 @@ def make_server(scene, client_render=False, name="lightlab", lessons=None):
             return web.json_response({"ok": True, "n_vertices": lab.mesh.n_vertices,
                                       "timing": lab.timing})
 
+        async def lessons_json(_request):
+            # what the Lessons panel lists (its served state), for scripts and smoke tests
+            return web.json_response({"folder": state.lesson_folder, "lessons": state.lesson_items})
+
         wslink_server.app.router.add_get("/lightlab/scene.json", scene_json)
         wslink_server.app.router.add_get("/lightlab/health", health)
+        wslink_server.app.router.add_get("/lightlab/lessons.json", lessons_json)
 
     @ctrl.add("on_client_connected")
     def _fresh_image(**_):

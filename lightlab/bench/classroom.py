@@ -360,7 +360,8 @@ def run_classroom(args) -> int:
     try:
         import playwright  # noqa: F401
     except ImportError:
-        print("lightlab bench --classroom needs the playwright package", file=sys.stderr)
+        print('lightlab bench --classroom needs playwright: pip install "lightlab[test]"',
+              file=sys.stderr)
         return 2
     n = int(getattr(args, "sessions", None) or 10)
     seconds = float(getattr(args, "seconds", None) or 60)

@@ -166,7 +166,8 @@ def run_ui(args) -> int:
         lat, size = measure()
         lat = np.array(lat)
     except ImportError as e:
-        print(f"lightlab bench --ui needs playwright and chromium ({e})", file=sys.stderr)
+        print(f'lightlab bench --ui needs playwright and chromium ({e}): pip install "lightlab[test]", '
+              'apt-get install chromium', file=sys.stderr)
         return 2
     p50, p95 = np.percentile(lat, 50), np.percentile(lat, 95)
     print(f"slider -> new image, {len(lat)} changes, sphere {SPHERE_RESOLUTION} "

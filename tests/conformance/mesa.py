@@ -48,7 +48,8 @@ import numpy as np
 _CTX = {}          # process-wide: 'GL', 'R' (raw), 'reason', 'version'
 _VIEW = 4096       # viewport size used for feedback (window units)
 _D = 0.05          # helper-vertex offset in NDC
-INSTALL_HINT = "apt-get install libegl1 libegl-mesa0 libgl1-mesa-dri; pip install PyOpenGL"
+INSTALL_HINT = ("apt-get install libegl1 libegl-mesa0 libgl1-mesa-dri; "
+                'pip install "lightlab[test]" (PyOpenGL)')
 
 _LIGHT_SIZES = {0x1200: 4, 0x1201: 4, 0x1202: 4, 0x1203: 4, 0x1204: 3, 0x1205: 1, 0x1206: 1,
                 0x1207: 1, 0x1208: 1, 0x1209: 1}
