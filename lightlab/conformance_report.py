@@ -298,7 +298,7 @@ def run(args):
     try:
         import OpenGL  # noqa: F401
     except ImportError:
-        print("lightlab conformance needs PyOpenGL: pip install "lightlab[test]" "
+        print('lightlab conformance needs PyOpenGL: pip install "lightlab[test]" '
               "(and apt-get install libegl1 libegl-mesa0 libgl1-mesa-dri)", file=sys.stderr)
         return 2
     res = write_report(args.out, progress=lambda m: print(m, file=sys.stderr),

@@ -12,7 +12,8 @@ from lightlab.bench.browser import chromium_path, launch
 
 
 def _missing(what):
-    msg = f"{what} is missing: apt-get install chromium (and pip install "lightlab[test]" for playwright)"
+    msg = (f"{what} is missing: apt-get install chromium "
+           '(and pip install "lightlab[test]" for playwright)')
     if os.environ.get("CI"):
         pytest.fail(msg)
     pytest.skip(msg)
