@@ -385,3 +385,49 @@ def test_the_worked_example_in_the_guide_verifies(tmp_path):
     assert (L.number, L.id, len(L.tasks[0].checks)) == (42, "inside-of-a-cup", 4)
     rep = lessons.verify(lessons=[L])
     assert rep.ok, rep.format()
+
+
+# ---- the lesson folder: --lessons / --dir / $LIGHTLAB_LESSONS -------------------------------
+
+def test_lessons_flag_env_and_folder_command(tmp_path, capsys, monkeypatch):
+    mine = tmp_path / "mine"
+    mine.mkdir()
+    (mine / "01-scene-ambient.toml").write_text(GOOD, encoding="utf-8")
+    monkeypatch.delenv("LIGHTLAB_LESSONS", raising=False)
+    rc, out, _ = run_cli(["folder"], capsys)
+    assert rc == 0 and out.strip() == str(lessons.shipped_folder())
+    for argv in (["list", "--lessons", str(mine)], ["list", "--dir", str(mine)]):
+        rc, out, _ = run_cli(argv, capsys)
+        assert rc == 0 and out.strip().endswith(f"1 lessons in {mine.resolve()} (--lessons)"), out
+    monkeypatch.setenv("LIGHTLAB_LESSONS", str(mine))
+    rc, out, _ = run_cli(["folder", "--json"], capsys)
+    assert json.loads(out) == {"path": str(mine.resolve()), "source": "$LIGHTLAB_LESSONS"}
+    rc, out, _ = run_cli(["verify"], capsys)
+    assert rc == 0 and out.strip().endswith("1 lessons, 3/3 tasks verified: OK"), out
+    rc, out, _ = run_cli(["list", "--json", "--lessons", str(LESSONS)], capsys)
+    d = json.loads(out)
+    assert (d["folder"], d["folder_source"]) == (str(LESSONS.resolve()), "--lessons")
+    assert len(d["lessons"]) == len(list(LESSONS.glob("*.toml")))
+
+
+@pytest.mark.parametrize("cmd", [["list"], ["verify"], ["show", "1"], ["folder"]])
+def test_a_bad_lesson_folder_is_named_with_its_flag(tmp_path, capsys, monkeypatch, cmd):
+    monkeypatch.delenv("LIGHTLAB_LESSONS", raising=False)
+    rc, out, err = run_cli([*cmd, "--lessons", str(tmp_path / "nope")], capsys)
+    assert rc == 2 and err.strip() == f"lightlab lessons: --lessons '{tmp_path / 'nope'}': no such folder"
+    monkeypatch.setenv("LIGHTLAB_LESSONS", str(tmp_path))
+    rc, out, err = run_cli(cmd, capsys)
+    assert rc == 2 and f"$LIGHTLAB_LESSONS '{tmp_path}': no lesson files" in err
+
+
+def test_a_missing_app_package_names_the_extra(monkeypatch, capsys):
+    from lightlab.app import serve
+
+    def run(args):
+        raise ModuleNotFoundError("No module named 'trame'", name="trame")
+    monkeypatch.setattr(serve, "run", run)
+    assert cli.main(["serve"]) == 2
+    assert capsys.readouterr().err.strip() == ("lightlab serve: needs the 'trame' package: "
+                                               'pip install "lightlab[app]"')
+    assert cli.install_hint("OpenGL.GL") == 'pip install "lightlab[test]"'
+    assert cli.install_hint("lightlab.nothing") is None

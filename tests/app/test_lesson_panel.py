@@ -53,6 +53,21 @@ def test_session_hints_one_at_a_time_and_task_choice():
     assert s.select_task(99) and s.select_task("x")
 
 
+def test_session_says_which_folder_it_reads(tmp_path, monkeypatch):
+    from lightlab.lessons.folders import resolve
+    monkeypatch.delenv("LIGHTLAB_LESSONS", raising=False)
+    n = len(lessons.load_all())
+    assert LessonSession().folder_text() == f"{n} lessons from {resolve().describe()}"
+    assert "(the lessons shipped with lightlab)" in LessonSession().folder_text()
+    (tmp_path / "01-broken.toml").write_text("id = [")
+    s = LessonSession(tmp_path)
+    assert s.items() == [] and s.folder_text().startswith(f"No lessons from {tmp_path}: ")
+    monkeypatch.setenv("LIGHTLAB_LESSONS", str(tmp_path / "nope"))
+    s = LessonSession()                              # never raises: the panel says why
+    assert s.items() == [] and s.folder_text() == \
+        f"No lessons: $LIGHTLAB_LESSONS '{tmp_path / 'nope'}': no such folder"
+
+
 def test_gl_calls_task_checks_the_typed_calls():
     s = LessonSession()
     s.select("19-gl-errors")
@@ -146,6 +161,10 @@ def test_lesson_panel_in_the_browser(page, served):
     pg = page
     pg.get_by_text("Lessons", exact=True).click()
     pg.locator("#select-lesson").wait_for(state="visible")
+    listed = json.loads(served.get("lightlab/lessons.json"))     # the panel's served list
+    assert len(listed["lessons"]) == len(lessons.load_all())
+    assert pg.locator("#lesson-folder").inner_text() == listed["folder"]
+    assert listed["folder"].startswith(f"{len(listed['lessons'])} lessons from ")
     pg.evaluate("window.trame.state.set('lesson_slug', '09-two-sided')")
     pg.locator("#lesson-text").wait_for(state="visible")
     assert "inside" in pg.locator("#lesson-text").inner_text()

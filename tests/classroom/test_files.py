@@ -270,3 +270,101 @@ def test_default_policy_is_the_current_directory(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     pol = files.make_policy(None, [])
     assert pol.data_dirs == [tmp_path.resolve()]
+
+
+# ---- the lesson folder: serve --lessons, classroom sessions --------------------------------
+def _serve_args(*argv):
+    import argparse
+
+    from lightlab.app import serve
+    p = argparse.ArgumentParser()
+    serve.add_arguments(p)
+    return p.parse_args(["--port", "0", *argv])
+
+
+def test_serve_refuses_a_bad_lessons_folder(tmp_path, capsys, monkeypatch):
+    from lightlab.app import serve
+    monkeypatch.delenv("LIGHTLAB_LESSONS", raising=False)
+    for extra in ([], ["--classroom"]):
+        assert serve.run(_serve_args("--lessons", str(tmp_path / "nope"), *extra)) == 2
+        assert capsys.readouterr().err.strip() == \
+            f"lightlab serve: --lessons '{tmp_path / 'nope'}': no such folder"
+    monkeypatch.setenv("LIGHTLAB_LESSONS", str(tmp_path))
+    for extra in ([], ["--classroom"]):
+        assert serve.run(_serve_args(*extra)) == 2
+        assert f"$LIGHTLAB_LESSONS '{tmp_path}': no lesson files" in capsys.readouterr().err
+    files.configure(None)
+
+
+def test_the_lessons_folder_is_the_policys_lesson_folder(tmp_path, monkeypatch):
+    from lightlab.lessons import shipped_folder
+    mine, data = tmp_path / "mine", tmp_path / "data"
+    mine.mkdir(), data.mkdir()
+    real = sorted(shipped_folder().glob("*.toml"))[0]
+    (mine / real.name).write_text(real.read_text())
+    monkeypatch.delenv("LIGHTLAB_LESSONS", raising=False)
+    args = _serve_args("--lessons", str(mine), "--data-dir", str(data))
+    pol = files.policy_from_args(args)
+    assert pol.lesson_dirs == [mine.resolve()] and args.lessons_folder.source == "--lessons"
+    assert files.load_lesson(real.name, pol).id
+    with pytest.raises(FileError, match="outside the folders"):      # the shipped set is not
+        files.load_lesson(str(real), pol)                            # readable any more
+    default = _serve_args("--data-dir", str(data))
+    assert files.policy_from_args(default).lesson_dirs == [shipped_folder().resolve()]
+
+
+def test_classroom_sessions_get_the_lessons_folder(tmp_path, monkeypatch):
+    from lightlab.app import classroom
+    (tmp_path / "01-x.toml").write_text("")
+    monkeypatch.delenv("LIGHTLAB_LESSONS", raising=False)
+    for argv, want in ((["--lessons", str(tmp_path)], ["--lessons", str(tmp_path.resolve())]),
+                       ([], [])):
+        args = _serve_args("--classroom", *argv)
+        args.data_dirs_resolved = files.policy_from_args(args).data_dirs
+        cmd = classroom.session_command(args)
+        got = cmd[cmd.index("--lessons"):cmd.index("--lessons") + 2] if "--lessons" in cmd else []
+        assert got == want, cmd
+    monkeypatch.setenv("LIGHTLAB_LESSONS", str(tmp_path))           # pinned for the sessions
+    args = _serve_args("--classroom")
+    args.data_dirs_resolved = []
+    files.policy_from_args(args)
+    assert classroom.session_command(args)[-2:] == ["--lessons", str(tmp_path.resolve())]
+
+
+def test_a_session_process_serves_its_lessons_folder(tmp_path):
+    """A real `python -m lightlab.app.session --lessons DIR` (what the launcher starts):
+    its Lessons panel lists DIR's lessons and says so (/lightlab/lessons.json)."""
+    import socket
+    import subprocess
+    import time
+    import urllib.request
+
+    from lightlab.app.session import READY_LINE
+    from lightlab.lessons import shipped_folder
+    mine = tmp_path / "mine"
+    mine.mkdir()
+    for p in sorted(shipped_folder().glob("*.toml"))[:2]:
+        (mine / p.name).write_text(p.read_text())
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    env = {**os.environ, "PYTHONUNBUFFERED": "1", "LIGHTLAB_LESSONS": str(tmp_path / "nope")}
+    proc = subprocess.Popen([sys.executable, "-m", "lightlab.app.session", "--port", str(port),
+                             "--secret", "s3cret", "--linger", "5", "--lessons", str(mine),
+                             "--data-dir", str(tmp_path)], stdout=subprocess.PIPE,
+                            stderr=subprocess.STDOUT, text=True, env=env)
+    try:
+        t0, lines = time.monotonic(), []
+        while time.monotonic() - t0 < 90:
+            line = proc.stdout.readline()
+            lines.append(line)
+            if READY_LINE in line or not line:
+                break
+        assert READY_LINE in lines[-1], "".join(lines)
+        url = f"http://127.0.0.1:{port}/lightlab/lessons.json?secret=s3cret"
+        d = json.load(urllib.request.urlopen(url, timeout=30))
+        assert [x["value"] for x in d["lessons"]] == sorted(p.stem for p in mine.glob("*.toml"))
+        assert d["folder"] == f"2 lessons from {mine.resolve()} (--lessons)"
+    finally:
+        proc.terminate()
+        proc.wait(timeout=20)
