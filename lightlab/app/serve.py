@@ -85,7 +85,7 @@ def run(args) -> int:
     if not is_loopback(args.host):
         print(f"lightlab serve: warning: binding to {args.host}, not a loopback address: anyone who "
               "can reach it can use the lab (there is no authentication)", file=sys.stderr)
-    server = make_server(scene, client_render=args.client_render)
+    server = make_server(scene, client_render=args.client_render, lessons=args.lessons_folder)
     open_it = not args.no_browser and has_display()
 
     def ready(**_):
@@ -113,8 +113,9 @@ def _url_host(host):
     return f"[{host}]" if ":" in host else host
 
 
-def make_server(scene, client_render=False, name="lightlab"):
-    """The trame server with the lab on it (not started)."""
+def make_server(scene, client_render=False, name="lightlab", lessons=None):
+    """The trame server with the lab on it (not started). `lessons`: the Lessons panel's
+    folder (a LessonFolder or a path; default: lightlab.lessons.folders.resolve())."""
     from trame.app import get_server
 
     from lightlab.app import ui
@@ -301,8 +302,13 @@ def make_server(scene, client_render=False, name="lightlab"):
             return web.json_response({"ok": True, "n_vertices": lab.mesh.n_vertices,
                                       "timing": lab.timing})
 
+        async def lessons_json(_request):
+            # what the Lessons panel lists (its served state), for scripts and smoke tests
+            return web.json_response({"folder": state.lesson_folder, "lessons": state.lesson_items})
+
         wslink_server.app.router.add_get("/lightlab/scene.json", scene_json)
         wslink_server.app.router.add_get("/lightlab/health", health)
+        wslink_server.app.router.add_get("/lightlab/lessons.json", lessons_json)
 
     @ctrl.add("on_client_connected")
     def _fresh_image(**_):
@@ -327,7 +333,7 @@ def make_server(scene, client_render=False, name="lightlab"):
     from lightlab.app.equation import attach      # issue #6: term views, probe, plots, code, A/B
     attach(server, lab)
     from lightlab.app import lesson_panel         # issue #7: the lesson panel
-    lesson_panel.attach(server, lab)
+    lesson_panel.attach(server, lab, lessons)
     return server
 
 
