@@ -44,22 +44,20 @@ def test_the_shipped_folder_holds_every_lesson():
     assert sorted(p.name for p in got.glob("*.toml")) == LESSON_FILES and len(LESSON_FILES) >= 21
 
 
-def test_an_uninstalled_lessons_package_outside_a_checkout_is_a_clear_error(tmp_path, monkeypatch):
-    pkg = tmp_path / "site" / "lightlab"
-    pkg.mkdir(parents=True)
-    (tmp_path / "site" / "lessons").mkdir()          # a folder called lessons, but no checkout
+def test_no_lessons_package_is_a_clear_error_even_next_to_a_checkout(tmp_path, monkeypatch):
+    """importlib.resources only: a lessons/ folder beside the code is never guessed at."""
+    (tmp_path / "lessons").mkdir()
+    (tmp_path / "pyproject.toml").write_text('[project]\nname = "lightlab"\n')
 
     def files(name):
         if name == folders.SHIPPED_PACKAGE:
             raise ModuleNotFoundError(name=name)
-        return pkg
+        return tmp_path / "lightlab"
     monkeypatch.setattr(folders.resources, "files", files)
     monkeypatch.delenv(folders.ENV_FOLDER, raising=False)
     with pytest.raises(LessonFolderError, match=r'lightlab.lessons_data.*pip install "lightlab\[app\]"'
                                                 r".*--lessons DIR"):
         shipped_folder()
-    (tmp_path / "site" / "pyproject.toml").write_text('[project]\nname = "lightlab"\n')
-    assert shipped_folder() == tmp_path / "site" / "lessons"     # a source checkout on sys.path
 
 
 def _lesson_dir(tmp_path, name="mine"):

@@ -2,11 +2,9 @@
 
 The shipped lessons are the repository's top-level `lessons/` folder, installed as the
 package `lightlab.lessons_data` (pyproject.toml's package-dir; an editable install maps
-it to the checkout's folder). They are found with importlib.resources. Only when that
-package cannot be imported -- lightlab run straight from a source checkout on
-PYTHONPATH, or an editable install made before the package existed -- is the checkout's
-own `lessons/` used, and only if the folder above the imported `lightlab` is a lightlab
-checkout (its pyproject.toml names the package).
+it to the checkout's folder). They are found with importlib.resources, never by walking
+up from the code: a checkout on PYTHONPATH without an install has no shipped set, and says
+so (install it, or give --lessons DIR / $LIGHTLAB_LESSONS).
 """
 from __future__ import annotations
 
@@ -39,26 +37,15 @@ def shipped_folder() -> Path:
     try:
         where = resources.files(SHIPPED_PACKAGE)
     except ModuleNotFoundError:
-        where = _checkout_lessons()
+        raise LessonFolderError(
+            f"the shipped lessons are missing (no package {SHIPPED_PACKAGE}): install lightlab "
+            f'(pip install "lightlab[app]", or pip install -e . in a checkout) or give a folder '
+            f"with {FLAG} DIR or ${ENV_FOLDER}") from None
     if not isinstance(where, Path) or not where.is_dir():
         raise LessonFolderError(
             f"the shipped lessons are not on the file system ({where}); reinstall lightlab "
             f'(pip install "lightlab[app]") or give a folder with {FLAG} DIR or ${ENV_FOLDER}')
     return where
-
-
-def _checkout_lessons():
-    top = resources.files("lightlab").parent
-    meta = top / "pyproject.toml"
-    try:
-        ours = 'name = "lightlab"' in meta.read_text(encoding="utf-8")
-    except OSError:
-        ours = False
-    if ours and (top / "lessons").is_dir():
-        return top / "lessons"
-    raise LessonFolderError(
-        f"the shipped lessons are missing (no package {SHIPPED_PACKAGE}): reinstall lightlab "
-        f'(pip install "lightlab[app]") or give a folder with {FLAG} DIR or ${ENV_FOLDER}')
 
 
 def default_folder() -> Path:
