@@ -12,7 +12,7 @@ import numpy as np
 
 from lightlab.shading.accumulate import Factors
 from lightlab.shading.result import FACTOR_MAX
-from lightlab.shading.vectors import PowerTable
+from lightlab.shading.vectors import Beyond, PowerTable
 
 _RGB = ("r", "g", "b")
 _INDEX_WEIGHTS = np.array([0.30, 0.59, 0.11])
@@ -66,7 +66,8 @@ class LightConstants:
                       "diffuse": np.asarray(L.diffuse[:3], float),
                       "specular": np.asarray(L.specular[:3], float)}
         if plan.index_mode:
-            self.index_weight = {p: float(_INDEX_WEIGHTS @ self.color[p]) for p in ("diffuse", "specular")}
+            self.index_weight = {p: float(_clip(_INDEX_WEIGHTS @ self.color[p]))
+                                 for p in ("diffuse", "specular")}
         self.products = [{p: _clip(np.asarray(getattr(m, p)[:3], float) * self.color[p])
                           for p in ("ambient", "diffuse", "specular")} for m in mats]
         self.constant_scale = lp.attenuation != "distance" and lp.spot != "cone"
@@ -201,6 +202,8 @@ class Bound:
             out.unclamped[side][s:e] = t
             out.terms[side]["d"][s:e] = d
             out.terms[side]["s"][s:e] = sp
+        if not np.isfinite(t.max(initial=0.0)) or not np.isfinite(t.min(initial=0.0)):
+            raise Beyond("the colour index overflows")   # redone wider (index_formula)
         np.minimum(t, s_m, out=t)                         # c' = min(c, s_m)
         out.final[side][s:e] = t
 

@@ -15,7 +15,8 @@ from lightlab.shading.bind import bind
 from lightlab.shading.inputs import check_inputs
 from lightlab.shading.plan import plan_for
 from lightlab.shading.result import FACTOR_MAX, ShadeResult
-from lightlab.shading.vectors import dot3, power, unit3
+from lightlab.shading.reference import reference_shade
+from lightlab.shading.vectors import Beyond, dot3, power, unit3
 
 DEFAULT_BLOCK = None        # chosen per plan: see _block_size
 _SCRATCH = ("x", "y", "z", "nx", "ny", "nz", "ex", "ey", "ez", "ne", "lx", "ly", "lz",
@@ -55,15 +56,63 @@ def shade_fast(state, eye_positions, eye_normals, *, dtype=np.float32, terms=Fal
         return _unlit(state, N, colors, dt)
     if specular_table and not (isinstance(specular_table, int) and 2 <= specular_table <= 65536):
         raise ValueError(f"specular_table must be an int in [2, 65536], got {specular_table!r}")
+    wide = dict(terms=terms, colors=colors, specular_table=specular_table)
+    if dt == np.float32 and beyond_float32(state):
+        return _narrowed(shade_fast(state, V, n, dtype=np.float64, block=block, **wide), dt)
     plan = plan_for(state, dt, terms, colors is not None, specular_table)
-    k = bind(plan, state, dt)
-    out = _Outputs(plan, N, dt, k)
-    work = _Work(min(block or _block_size(plan), max(N, 1)), dt, k.n_acc, k.factors.K)
-    with np.errstate(over="ignore", under="ignore", divide="ignore"):
+    # invalid: an inf/inf or inf - inf of a block past the dtype's range, which raises
+    # Beyond and is redone wider (every such block; the tests check every output).
+    with np.errstate(over="ignore", under="ignore", divide="ignore", invalid="ignore"):
+        k = bind(plan, state, dt)
+        out = _Outputs(plan, N, dt, k)
+        work = _Work(min(block or _block_size(plan), max(N, 1)), dt, k.n_acc, k.factors.K)
         for s in range(0, N, work.size):
             e = min(s + work.size, N)
-            _run_block(plan, k, work, V, n, colors, s, e, out)
+            try:
+                _run_block(plan, k, work, V, n, colors, s, e, out)
+            except Beyond:                  # Decision "Extreme values": redo it wider
+                out.fill(s, e, _wider(state, V[s:e], n[s:e], dt, **wide))
     return out.result(plan)
+
+
+_F32_MAX = float(np.finfo(np.float32).max)
+
+
+def beyond_float32(state):
+    """Does the state hold a number the float32 kernels cannot (an attenuation factor
+    or colour index past the float32 range, or a light whose P/w is)? Then the whole
+    call runs in float64 and is rounded to float32 at the end."""
+    for _, L in state.enabled_lights():
+        x, y, z, w = L.position
+        if max(L.attenuation) > _F32_MAX or (w != 0 and max(abs(x), abs(y), abs(z)) > _F32_MAX * abs(w)):
+            return True
+    return state.index_mode and any(abs(c) > _F32_MAX for m in (state.front, state.back)
+                                    for c in m.color_indexes)
+
+
+def _wider(state, V, n, dt, *, terms, colors, specular_table):
+    """A block past dt's range: float32 -> the fast float64 path, float64 -> the reference."""
+    c = None if colors is None else colors
+    if dt == np.float32:
+        return shade_fast(state, V, n, dtype=np.float64, terms=terms, colors=c,
+                          specular_table=specular_table)
+    return reference_shade(state, V, n, colors=c)
+
+
+def _saturate(a, dt):
+    """Float64 -> dt rounded, finite values past dt's range kept at +-max (never inf)."""
+    m = np.finfo(dt).max
+    return np.clip(np.asarray(a, dtype=np.float64), -m, m).astype(dt)
+
+
+def _narrowed(r, dt):
+    """A float64 ShadeResult as dt arrays (saturated)."""
+    cast = {s: _saturate(getattr(r, s), dt) for s in ("front", "back")}
+    unc = terms = None
+    if r._unclamped is not None:
+        unc = {s: _saturate(r.unclamped(s), dt) for s in ("front", "back")}
+        terms = {s: {k: _saturate(v, dt) for k, v in r.terms(s).items()} for s in ("front", "back")}
+    return ShadeResult(cast["front"], cast["back"], unc, terms, r.plan)
 
 
 def _block_size(plan):
@@ -79,6 +128,18 @@ class _Outputs:
         self.final = {s: np.empty(shape, dt) for s in plan.sides}
         self.unclamped = {s: np.empty(shape, dt) for s in plan.sides} if plan.keep_terms else None
         self.terms = k.allocate_terms(N) if plan.keep_terms else None
+
+    def fill(self, s, e, r):
+        """Rows s:e from a wider evaluation `r` (a ShadeResult), saturated to dt."""
+        for side, final in self.final.items():
+            dt = final.dtype
+            final[s:e] = _saturate(getattr(r, side), dt)
+            if self.unclamped is not None:
+                self.unclamped[side][s:e] = _saturate(r.unclamped(side), dt)
+                for key, arr in self.terms[side].items():
+                    if key in ("emission", "scene_ambient") and arr.ndim == 1:
+                        continue                     # a constant, the same for every block
+                    arr[s:e] = _saturate(r.terms(side)[key], dt)
 
     def result(self, plan):
         f = self.final
@@ -115,6 +176,8 @@ def _run_block(plan, k, work, V, n, colors, s, e, out):
     else:                    # |n| <= 1: n.VP <= 1 and (n.h)^s <= 1, nothing to saturate
         dot3(w["nx"], w["ny"], w["nz"], w["nx"], w["ny"], w["nz"], w["d2"], w["t"])
         w["n_bounded"] = bool(w["d2"].max(initial=0.0) <= 1.0 + 1e-6)
+        if not w["n_bounded"] and not all(np.isfinite(w[c]).all() for c in ("nx", "ny", "nz")):
+            raise Beyond("a normal is beyond the dtype's range")
     if plan.needs_eye_vector or (plan.manpage_specular and plan.local_viewer):
         np.negative(w["x"], out=w["ex"])
         np.negative(w["y"], out=w["ey"])
@@ -221,7 +284,7 @@ def _exact_rows(plan, lk, w, idx):
         n64 = exact.unit(n64)
     P = lk.P64
     if P[3] != 0:
-        L64 = exact.unit(P[:3] / P[3] - exact.eye_positions64(V[rows]))
+        L64 = exact.light_vector(P, exact.homogeneous64(V[rows]))[0]
     else:
         L64 = np.broadcast_to(exact.unit(P[None, :3]), (len(idx), 3))
     return n64, L64
@@ -362,9 +425,9 @@ def _gate(w, sign):
 
 def _unlit(state, N, colors, dt):
     if state.index_mode:
-        c = np.full(N, state.current_index, dtype=dt)
+        c = np.full(N, _saturate(state.current_index, dt), dtype=dt)
     elif colors is not None:
-        c = np.clip(np.asarray(colors, dtype=dt), 0, 1)
+        c = np.clip(np.asarray(colors, dtype=np.float64), 0, 1).astype(dt)
     else:
-        c = np.tile(np.clip(np.asarray(state.current_color, dtype=dt), 0, 1), (N, 1))
+        c = np.tile(np.clip(np.asarray(state.current_color, dtype=np.float64), 0, 1).astype(dt), (N, 1))
     return ShadeResult(c, c, {"front": c, "back": c}, {"front": {}, "back": {}})

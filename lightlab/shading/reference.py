@@ -10,9 +10,9 @@ import math
 
 import numpy as np
 
-from lightlab.shading.exact import dot, length, nonzero, unit
+from lightlab.shading.exact import dot, eye_vector, homogeneous64, light_vector, nonzero, unit
 from lightlab.shading.result import FACTOR_MAX, ShadeResult
-from lightlab.shading.inputs import prepare_inputs, material_arrays
+from lightlab.shading.inputs import check_inputs, material_arrays
 
 
 _F64_MAX = np.finfo(np.float64).max
@@ -28,14 +28,12 @@ def _factor(scale, x):
     return _sat(scale * x)
 
 
-def _light_factors(L, V, n, state):
-    """Per-vertex VP^_pli, att_i, spot_i for one light (eye space)."""
-    N = len(V)
+def _light_factors(L, Vh, n, state):
+    """Per-vertex VP^_pli, att_i, spot_i for one light (eye space; Vh homogeneous)."""
+    N = len(Vh)
     P = np.asarray(L.position, dtype=np.float64)
     if P[3] != 0:
-        VP = P[:3] / P[3] - V                       # VP_pli = P_pli - V
-        VP_hat = unit(VP)
-        d = np.minimum(length(VP), np.finfo(np.float64).max)
+        VP_hat, d = light_vector(P, Vh)             # VP_pli = P_pli - V, |VP_pli|
         k0, k1, k2 = L.attenuation
         denom = k0 + d * (k1 + k2 * d)              # k0 + k1 d + k2 d^2
         # Decision: d = 0 with k0 = 0 -> att = +inf, saturated (never 0 * inf).
@@ -57,11 +55,11 @@ def _light_factors(L, V, n, state):
     return VP_hat, att, spot
 
 
-def _eye_dir(V, state):
+def _eye_dir(Vh, state):
     """VP^_e: the unit vertex-to-eye vector (local viewer) or (0, 0, 1)."""
     if state.model.local_viewer:
-        return unit(-V)
-    return np.broadcast_to(np.array([0.0, 0.0, 1.0]), V.shape)
+        return eye_vector(Vh)
+    return np.broadcast_to(np.array([0.0, 0.0, 1.0]), (len(Vh), 3))
 
 
 def _specular_factor(n, VP_hat, e, shininess, state):
@@ -133,8 +131,8 @@ def _side_index(state, V, n, mat, factors, e):
     terms = {}
     for i, L in state.enabled_lights():
         VP_hat, att, spot = factors[i]
-        d_li = float(np.dot(w, L.diffuse[:3]))
-        s_li = float(np.dot(w, L.specular[:3]))
+        d_li = float(_clip(np.dot(w, L.diffuse[:3])))     # saturated like colour products
+        s_li = float(_clip(np.dot(w, L.specular[:3])))
         nL = np.maximum(dot(n, VP_hat), 0.0)
         sf = _specular_factor(n, VP_hat, e, mat["shininess"], state)
         dl = _factor(att * spot, nL) * d_li
@@ -142,10 +140,28 @@ def _side_index(state, V, n, mat, factors, e):
         terms.update({f"light{i}.diffuse": dl, f"light{i}.specular": sl,
                       f"light{i}.attenuation": att, f"light{i}.spot": spot})
         d, s = d + dl, s + sl
-    s1 = np.minimum(s, 1.0)                                   # s' = min(s, 1)
-    c = a_m + d * (1.0 - s1) * (d_m - a_m) + s1 * (s_m - a_m)
+    c = index_formula(d, s, a_m, d_m, s_m)
     terms.update({"d": d, "s": s})
     return np.minimum(c, s_m), c, terms                       # c' = min(c, s_m)
+
+
+def index_formula(d, s, a_m, d_m, s_m):
+    """c = a_m + d (1 - s') (d_m - a_m) + s' (s_m - a_m), s' = min(s, 1).
+
+    Decision "Extreme values": where that overflows, c is computed with the indexes
+    divided by M = max(|a_m|, |d_m|, |s_m|, 1) and multiplied back, saturated at the
+    float64 maximum (an index beyond it is +-max, never inf or inf - inf = NaN)."""
+    s1 = np.minimum(s, 1.0)                                   # s' = min(s, 1)
+    with np.errstate(over="ignore", invalid="ignore"):
+        c = a_m + d * (1.0 - s1) * (d_m - a_m) + s1 * (s_m - a_m)
+        bad = ~np.isfinite(c)
+        if bad.any():
+            M = max(abs(a_m), abs(d_m), abs(s_m), 1.0)
+            a, dm, sm = a_m / M, d_m / M, s_m / M
+            db, sb = d[bad], s1[bad]
+            scaled = a + db * (1.0 - sb) * (dm - a) + sb * (sm - a)
+            c[bad] = np.clip(scaled * M, -_F64_MAX, _F64_MAX)
+    return c
 
 
 def reference_shade(state, eye_positions, eye_normals, *, colors=None):
@@ -155,7 +171,10 @@ def reference_shade(state, eye_positions, eye_normals, *, colors=None):
 
 
 def _reference(state, eye_positions, eye_normals, colors):
-    V, n, colors = prepare_inputs(eye_positions, eye_normals, colors, np.float64)
+    V, n, colors = check_inputs(eye_positions, eye_normals, colors)
+    V = homogeneous64(V)
+    n = np.asarray(n, dtype=np.float64)
+    colors = None if colors is None else np.asarray(colors, dtype=np.float64)
     N = len(V)
     if not state.lighting:
         return _unlit(state, N, colors)

@@ -9,6 +9,11 @@ import numpy as np
 SAFE_RANGE = {np.dtype(np.float32): (1e-30, 1e37), np.dtype(np.float64): (1e-290, 1e290)}
 
 
+class Beyond(ArithmeticError):
+    """A block holds values its dtype cannot compute with (an infinite or NaN
+    component after the cast or the w division): the caller redoes it wider."""
+
+
 def dot3(ax, ay, az, bx, by, bz, out, tmp):
     """out = a . b; b components may be scalars."""
     np.multiply(ax, bx, out=out)
@@ -40,6 +45,8 @@ def unit3(x, y, z, d2, tmp, length=None):
 
 def _unit3_scaled(x, y, z, d2, tmp, length):
     m = np.maximum(np.maximum(np.abs(x), np.abs(y)), np.abs(z))
+    if not np.isfinite(m.max(initial=0.0)):
+        raise Beyond("a vector component is beyond the dtype's range")
     zero = m == 0
     m[zero] = 1.0
     for c in (x, y, z):
