@@ -370,13 +370,25 @@ def _half_dot(plan, lp, lk, k, w, L):
     np.add(L[2], ez, out=hz)
     dot3(hx, hy, hz, hx, hy, hz, d2, t)
     np.add(w["nL"], ne, out=nh)
-    # |h| is 0 or in [tiny, 2]: h = 0 gives nh = 0 (no specular, via the has-h mask).
-    if d2.min() == 0:
-        zero = d2 == 0
-        d2[zero] = 1.0
-        w["hzero"] = zero
+    if d2.min(initial=1.0) < _SMALL_H2:
+        # |h| << 1: n.VP^ + n.e cancels, and |h|^2 may underflow. n.h^ of these rows
+        # as the reference does (h^ scaled by its largest component, then n.h^).
+        r = np.flatnonzero(d2 < _SMALL_H2)
+        h64 = np.stack([hx[r], hy[r], hz[r]], axis=1).astype(np.float64)
+        n64 = np.stack([w["nx"][r], w["ny"][r], w["nz"][r]], axis=1).astype(np.float64)
+        nh[r] = exact.dot(n64, exact.unit(h64))
+        d2[r] = 1.0                                   # nh[r] is already n.h^
+        zero = ~exact.nonzero(h64)
+        if zero.any():                                # h = 0: no specular (has-h mask)
+            w["hzero"] = np.zeros(len(d2), bool)
+            w["hzero"][r[zero]] = True
     np.sqrt(d2, out=d2)
     nh /= d2
+
+
+# |h_i|^2 below this: n.h is summed from h's components (as the reference does), not as
+# n.VP^ + n.e, whose rounding error (~eps |n|) over |h| would swamp n.h^.
+_SMALL_H2 = 1e-4
 
 
 def _specular_factor(plan, sign, shininess, w, table=None):
