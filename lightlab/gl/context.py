@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 from lightlab.gl import constants as C
-from lightlab.gl.convert import color_to_int, float_to_int, int_to_color
+from lightlab.gl.convert import color_to_int, float_to_int, int_to_color, to_glfloat
 from lightlab.gl.matrices import (MatrixStack, from_column_major, normal_matrix, rescale_factor,
                                   rotate, scale, translate)
 from lightlab.shading import shade
@@ -39,6 +39,17 @@ def _vec(params, n, name):
     if a.size < n:
         raise ValueError(f"{name} needs {n} values, got {a.size}")
     return a[:n]
+
+
+def _transformed(m, v):
+    """m @ v. Decision "Extreme values": where that overflows although m and v are finite,
+    m @ (v / max|v|) is stored instead: the same homogeneous point (GL_POSITION) or the
+    same direction (GL_SPOT_DIRECTION), only its 4-vector (what glGet returns) scaled."""
+    with np.errstate(over="ignore", invalid="ignore"):
+        r = m @ v
+        if not np.isfinite(r).all() and np.isfinite(v).all() and np.isfinite(m).all():
+            r = m @ (v / np.abs(v).max())
+    return r
 
 
 class Context:
@@ -186,9 +197,9 @@ class Context:
                 v = np.array([int_to_color(c) for c in v])
             mv = self._stacks[C.GL_MODELVIEW].top
             if pname == C.GL_POSITION:
-                v = mv @ v                       # transformed at the time of the call
+                v = _transformed(mv, v)          # transformed at the time of the call
             elif pname == C.GL_SPOT_DIRECTION:
-                v = mv[:3, :3] @ v
+                v = _transformed(mv[:3, :3], v)
             setattr(L, attr, tuple(float(c) for c in v))
             return
         x = float(_vec(values, 1, "param")[0])
@@ -237,7 +248,7 @@ class Context:
 
     def glGetLightfv(self, light, pname):
         v = self._get_light(light, pname)
-        return None if v is None else v.astype(np.float32)
+        return None if v is None else to_glfloat(v)
 
     def glGetLightiv(self, light, pname):
         v = self._get_light(light, pname)
@@ -297,7 +308,7 @@ class Context:
 
     def glGetMaterialfv(self, face, pname):
         v = self._get_material(face, pname)
-        return None if v is None else v.astype(np.float32)
+        return None if v is None else to_glfloat(v)
 
     def glGetMaterialiv(self, face, pname):
         v = self._get_material(face, pname)
@@ -444,7 +455,7 @@ class Context:
 
     def glGetFloatv(self, pname):
         r = self._get(pname)
-        return None if r is None else r[0].astype(np.float32)
+        return None if r is None else to_glfloat(r[0])
 
     def glGetDoublev(self, pname):
         r = self._get(pname)

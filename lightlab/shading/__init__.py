@@ -27,6 +27,8 @@ def shade(state, eye_positions, eye_normals, *, dtype=np.float32, terms=False, c
     "light{i}.diffuse|specular" (N,), "d", "s".
     specular_table=K (a speed-for-error knob for the bench): (n.h)^s from a K-entry
     table with linear interpolation, as Mesa does, instead of exact pow.
+    Any finite input gives finite colours in [0, 1] (finite indexes): see "Extreme
+    values" in lightlab.shading.reference for what huge and tiny values mean.
     """
     kw = {} if block is None else {"block": int(block)}
     return shade_fast(state, eye_positions, eye_normals, dtype=dtype, terms=terms,

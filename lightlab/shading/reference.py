@@ -3,6 +3,29 @@
 One light at a time over (N,3) arrays, no plan, no shortcuts: the truth the fast
 evaluator and the bench are measured against. Hard-case decisions follow
 lighting-notes.md and are marked "Decision:" where applied.
+
+Decision "Extreme values" (issue 19; lighting-notes: no finite input yields NaN or inf).
+Every finite number a state validates with, and any finite vertex, w, normal or colour,
+means what it says, in both dtypes; nothing is refused for being large or tiny:
+- A positional light or a vertex whose x/w leaves float64 (a tiny w, a coordinate near
+  1.8e308): VP^_pli and d come from the homogeneous points normalised by their largest
+  component (exact.light_vector), so VP^ keeps its direction and d saturates at the
+  float64 maximum (att -> 0 for k1 or k2 > 0, 1/k0 otherwise). VP^_e likewise from
+  -v_xyz sign(w). A w that underflows in that normalisation is a point at infinity in
+  that direction, which is what such a light is to every finite vertex.
+- Colour products, att_i, the diffuse and specular factors saturate at +-FACTOR_MAX
+  (result.py), so sums of huge terms stay finite and are then clamped to [0, 1].
+- Colour index: c saturates at the float64 maximum (index_formula), never inf - inf.
+- float32 (the fast evaluator): a state holding a number float32 cannot (an attenuation
+  factor, a colour index or a light's P/w past 3.4e38) is evaluated in float64 and
+  rounded at the end; a block whose vertices or normals overflow float32 after the cast
+  or the w division is redone in float64, and a float64 block past float64's range by
+  this reference. Results are rounded to float32 saturating (an index 1e300 -> 3.4e38).
+- The GL API stores what the call passed (1e300 stays 1e300); a float get saturates
+  to +-FLT_MAX (gl.convert.to_glfloat); GL_POSITION / GL_SPOT_DIRECTION whose modelview
+  product overflows are stored scaled, the same point or direction (gl.context).
+Where a result is ill-conditioned (|h_i| far below the rounding of VP^, normals near
+1e38 cancelling), evaluators agree on finiteness and range, not on every digit.
 """
 from __future__ import annotations
 
