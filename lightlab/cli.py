@@ -1,7 +1,10 @@
 """The `lightlab` console script: serve (default), render, bench, lessons, table.
 
 Each subcommand lives in its own module exposing `add_arguments(parser)` and
-`run(args) -> int`; this file only dispatches.
+`run(args) -> int`; this file dispatches and is the one place that turns what is left
+over into an exit: Ctrl-C 130, a closed stdout 141 (quietly), an OSError on a named file
+one line and 1, anything else (a bug) a traceback, a line saying so, and 70. Commands
+report the user's own mistakes themselves (one line naming the option, exit 2).
 """
 from __future__ import annotations
 
@@ -13,6 +16,10 @@ import sys
 # The core's only BLAS call is a tiny (rows x factors) matrix product per block;
 # OpenBLAS threads only add synchronisation to it (measured), so one thread.
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+# Without a display VTK tries X first and prints a warning before it falls back to EGL.
+if sys.platform.startswith("linux") and not (os.environ.get("DISPLAY")
+                                             or os.environ.get("WAYLAND_DISPLAY")):
+    os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkEGLRenderWindow")
 
 COMMANDS = {
     "serve": ("lightlab.app.serve", "serve the interactive lab in the browser (default)"),
@@ -33,8 +40,48 @@ def _module(name):
         raise
 
 
+EXIT_INTERRUPTED = 130     # 128 + SIGINT, as a shell reports Ctrl-C
+EXIT_PIPE = 141            # 128 + SIGPIPE, as `yes | head -1` reports for yes
+EXIT_BUG = 70              # EX_SOFTWARE (sysexits.h)
+REPORT_TO = "the lightlab issue tracker"
+
+
 def main(argv=None) -> int:
+    """Run one command. Ctrl-C and a closed stdout end quietly; an OSError naming a file
+    (a full disk, a folder that vanished...) is one line; anything else is a bug: its
+    traceback and a line saying so and where to report it."""
     argv = list(sys.argv[1:] if argv is None else argv)
+    cmd = "lightlab " + (argv[0] if argv and argv[0] in COMMANDS else "serve")
+    try:
+        return _dispatch(argv)
+    except KeyboardInterrupt:
+        print(file=sys.stderr)
+        return EXIT_INTERRUPTED
+    except BrokenPipeError:
+        _silence_stdout()
+        return EXIT_PIPE
+    except Exception as e:
+        if isinstance(e, OSError) and e.filename is not None:
+            print(f"{cmd}: {e.filename}: {e.strerror or e}", file=sys.stderr)
+            return 1
+        import traceback
+        traceback.print_exc()
+        print(f"{cmd}: internal error ({type(e).__name__}): this is a bug in lightlab, not in "
+              f"what you typed; please report it to {REPORT_TO} with the command and the "
+              "traceback above", file=sys.stderr)
+        return EXIT_BUG
+
+
+def _silence_stdout():
+    # The reader is gone: point stdout at /dev/null so the interpreter's last flush is quiet.
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError):
+        pass
+
+
+def _dispatch(argv) -> int:
     p = argparse.ArgumentParser(prog="lightlab", description="The OpenGL lighting model, exactly.")
     sub = p.add_subparsers(dest="cmd")
     mods = {}

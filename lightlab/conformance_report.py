@@ -301,6 +301,13 @@ def run(args):
         print("lightlab conformance needs PyOpenGL: pip install -e '.[test]' "
               "(and apt-get install libegl1 libegl-mesa0 libgl1-mesa-dri)", file=sys.stderr)
         return 2
+    if args.out is not None:
+        from lightlab.cliargs import output_file
+        try:
+            output_file(args.out, "--out")
+        except ValueError as e:
+            print(f"lightlab conformance: {e}", file=sys.stderr)
+            return 2
     res = write_report(args.out, progress=lambda m: print(m, file=sys.stderr),
                        n_seeds=args.seeds)
     bad = [c["name"] for c in res["categories"] if c["passed"] != c["total"]]

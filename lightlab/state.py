@@ -121,14 +121,17 @@ class LightingState:
         return d
 
     @classmethod
-    def from_dict(cls, d: Any) -> "LightingState":
-        """Strict load: every key present, nothing unknown, values valid."""
+    def from_dict(cls, d: Any, notes: list | None = None) -> "LightingState":
+        """Strict load: every key present, nothing unknown, values valid. A missing
+        "schema" is read as the current one (its note is appended to `notes`, if given,
+        for the caller to tell the user once); any other schema is a StateError."""
         if not isinstance(d, dict):
             raise StateError("state", d, "must be an object")
         d = dict(d)
-        schema = d.pop("schema", None)
-        if schema != SCHEMA_VERSION:
-            raise StateError("schema", schema, f"must be {SCHEMA_VERSION}")
+        note = check_schema(d, "schema", SCHEMA_VERSION)
+        d.pop("schema", None)
+        if note and notes is not None and note not in notes:
+            notes.append(note)
         return _build(cls, d, "")
 
     def merged(self, overrides: Any) -> "LightingState":
@@ -141,6 +144,23 @@ class LightingState:
         base = self.to_dict()
         _merge(base, overrides, "")
         return LightingState.from_dict(base)
+
+
+def check_schema(d: dict, key: str, current: int, path: str | None = None) -> str:
+    """The schema version `d[key]` of a saved state, checked: "" for the current one, a
+    note (to tell the user once) when the key is missing (read as the current one), a
+    StateError naming the value and the supported version for anything else."""
+    path = path or key
+    if key not in d:
+        return f'no "{path}" key, read as the current {path} {current}'
+    v = d[key]
+    if isinstance(v, int) and not isinstance(v, bool):
+        if v == current:
+            return ""
+        if v > current:
+            raise StateError(path, v, f"from a newer lightlab; this one reads {path} {current} "
+                             "only, update lightlab to open it")
+    raise StateError(path, v, f"unknown version: this lightlab reads {path} {current}")
 
 
 # ---- plain-data conversion and validation --------------------------------------

@@ -345,8 +345,19 @@ def run(args) -> int:
         pol = files.make_policy(args.data_dir, None, args.max_file_mb)
         args.data_dirs_resolved = pol.data_dirs
         from lightlab.app.serve import build_scene
-        build_scene(args)                              # a bad --state fails here, not per student
+        from lightlab.app.serve import _tell
+        build_scene(args, _tell)                       # a bad --state fails here, not per student
         ports = parse_ports(args.session_ports, args.max_sessions, args.host)
+        if args.proxy_file and not args.print_launcher_config:
+            from lightlab.cliargs import output_file
+            output_file(args.proxy_file, "--proxy-file")
+        if args.log_dir and not args.print_launcher_config:
+            try:
+                Path(args.log_dir).mkdir(parents=True, exist_ok=True)
+            except OSError as e:
+                raise ValueError(f"--log-dir {args.log_dir}: cannot create it ({e.strerror})") from None
+            if not os.access(args.log_dir, os.W_OK | os.X_OK):
+                raise ValueError(f"--log-dir {args.log_dir}: cannot write there")
     except ValueError as e:
         print(f"lightlab serve: {e}", file=sys.stderr)
         return 2
@@ -371,6 +382,10 @@ def run(args) -> int:
         asyncio.run(_serve(room, args))
     except KeyboardInterrupt:
         pass
+    except OSError as e:                       # the port was taken after serve.run's check
+        from lightlab.app.serve import listen_error
+        print(f"lightlab serve: {listen_error(e, args.host, args.port)}", file=sys.stderr)
+        return 2
     finally:
         if own_logs:
             kept = [p for p in log_dir.glob("*.txt") if p.name != "proxy-mapping.txt"]

@@ -177,8 +177,9 @@ def read_text(kind: str, name, pol: Policy | None = None) -> tuple[Path, str]:
         raise FileError(f"{kind} file {path.name!r}: not UTF-8 text") from None
 
 
-def load_state(name, pol: Policy | None = None):
-    """An AppScene from a state file in the data folders; FileError with the reason."""
+def load_state(name, pol: Policy | None = None, notes: list | None = None):
+    """An AppScene from a state file in the data folders; FileError with the reason.
+    `notes`: what the user should be told once (see validate.load_scene_dict)."""
     import json
 
     from lightlab.app.validate import load_scene_dict
@@ -191,7 +192,7 @@ def load_state(name, pol: Policy | None = None):
                         f"({str(e)[:80] if not isinstance(e, RecursionError) else 'nested too deeply'})"
                         ) from None
     try:
-        return load_scene_dict(d)
+        return load_scene_dict(d, notes)
     except StateError as e:
         raise FileError(f"state file {path.name!r}: {e}") from None
     except RecursionError:

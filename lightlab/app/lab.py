@@ -157,8 +157,9 @@ class Lab:
             return self._commit(Outcome(self.scene, False, f"{source}: nested too deeply"))
         except (TypeError, ValueError) as e:
             return self._commit(Outcome(self.scene, False, f"{source}: not valid JSON ({e})"))
+        notes = []
         try:
-            new = load_scene_dict(d)
+            new = load_scene_dict(d, notes)
         except RecursionError:
             return self._commit(Outcome(self.scene, False, f"{source}: nested too deeply"))
         except StateError as e:
@@ -168,7 +169,7 @@ class Lab:
                 meshes.load_file(new.mesh_file)
             except meshes.MeshError as e:
                 return self._commit(Outcome(self.scene, False, f"{source}: {e}; nothing changed"))
-        return self.replace(new, f"Loaded {source}")
+        return self.replace(new, f"Loaded {source}" + (f" ({'; '.join(notes)})" if notes else ""))
 
     def load_mesh_file(self, path) -> Outcome:
         try:

@@ -79,8 +79,9 @@ def list_scenes() -> str:
     return "\n".join(f"{n:<{width}}  {d}" for n, d in scenes.describe())
 
 
-def load_scene(path):
-    """AppScene from a JSON file; ValueError with a clear message."""
+def load_scene(path, tell=None):
+    """AppScene from a JSON file; ValueError with a clear message. `tell(message)` is
+    called once for what the user should know (e.g. a file without "schema")."""
     from lightlab.app.validate import load_scene_dict
     try:
         with open(path, encoding="utf-8") as f:
@@ -89,10 +90,14 @@ def load_scene(path):
         raise ValueError(f"--state {path}: {e.strerror}") from None
     except ValueError as e:
         raise ValueError(f"--state {path}: not valid JSON ({e})") from None
+    notes = []
     try:
-        return load_scene_dict(d)
+        scene = load_scene_dict(d, notes)
     except StateError as e:
         raise ValueError(f"--state {path}: {e}") from None
+    if notes and tell is not None:
+        tell(f"--state {path}: " + "; ".join(notes))
+    return scene
 
 
 def scene_mesh(scene):
@@ -187,14 +192,31 @@ def apply_mesh(scene, mesh=None, resolution=None):
     return scene
 
 
+def check_out(path):
+    """--out: a writable file of an image type PIL writes (PNG by its name's ending)."""
+    from PIL import Image
+
+    from lightlab.cliargs import output_file
+    output_file(path, "--out")
+    if os.path.splitext(str(path))[1].lower() not in Image.registered_extensions():
+        raise ValueError(f"--out {path}: end the file name with .png (or another image type "
+                         "Pillow writes, e.g. .jpg)")
+
+
+def _tell(message):
+    print(f"lightlab render: {message}", file=sys.stderr)
+
+
 def run(args) -> int:
     from lightlab.app import meshes, scenes
     from lightlab.app.scene_model import AppScene
     if getattr(args, "list_scenes", False):
         print(list_scenes())
         return 0
+    from lightlab.cliargs import output_file
     try:
         size = parse_size(args.size)
+        check_out(args.out)
         name = getattr(args, "scene", None)
         if name is not None and args.state:
             raise ValueError("--scene and --state cannot be combined: --scene NAME renders a "
@@ -205,7 +227,7 @@ def run(args) -> int:
             except ValueError as e:
                 raise ValueError(f"--scene: {e}") from None
         else:
-            scene = load_scene(args.state) if args.state else AppScene.default()
+            scene = load_scene(args.state, _tell) if args.state else AppScene.default()
         apply_mesh(scene, args.mesh, args.resolution)
         if args.camera:
             scene = orbit_scene(scene, args.camera)

@@ -29,7 +29,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from lightlab.scene import default_state
-from lightlab.state import MAX_LIGHTS, LightingState, StateError
+from lightlab.state import MAX_LIGHTS, LightingState, StateError, check_schema
 
 FRAMES = ("eye", "world")
 SCALE_RANGE = (0.05, 10.0)
@@ -242,20 +242,22 @@ class AppScene:
         return d
 
     @classmethod
-    def from_dict(cls, d) -> "AppScene":
+    def from_dict(cls, d, notes: list | None = None) -> "AppScene":
         """Load what to_dict wrote, or a plain LightingState dict (all lights eye-fixed).
-        Raises StateError naming the field."""
+        Raises StateError naming the field. A missing "schema" / "app.schema" is read as
+        the current one, with a note appended to `notes` (see state.check_schema)."""
         if not isinstance(d, dict):
             raise StateError("state", d, "must be an object")
         d = dict(d)
         app = d.pop("app", None)
-        sc = cls.from_eye_state(LightingState.from_dict(d))
+        sc = cls.from_eye_state(LightingState.from_dict(d, notes))
         if app is None:
             return sc
         if not isinstance(app, dict):
             raise StateError("app", app, "must be an object")
-        if app.get("schema") != APP_SCHEMA:
-            raise StateError("app.schema", app.get("schema"), f"must be {APP_SCHEMA}")
+        note = check_schema(app, "schema", APP_SCHEMA, "app.schema")
+        if note and notes is not None and note not in notes:
+            notes.append(note)
         if "camera" in app:
             sc.camera = Camera.from_dict(app["camera"])
         if "scale" in app:

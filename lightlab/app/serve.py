@@ -24,7 +24,9 @@ STALE_POLL_FOR_S = 5.0    # ... for at most this long after the last change
 def add_arguments(p):
     p.add_argument("--host", default="127.0.0.1",
                    help="address to bind (default 127.0.0.1; anything else is reachable by others)")
-    p.add_argument("--port", type=int, default=8080, help="port (default 8080; 0 picks a free one)")
+    p.add_argument("--port", type=int, default=None,
+                   help="port (default $LIGHTLAB_PORT or 8080, or the next free one after it "
+                        "if that is in use; 0 picks any free one)")
     p.add_argument("--no-browser", action="store_true",
                    help="do not open a browser (never opened without a display anyway)")
     p.add_argument("--state", metavar="FILE", help="start from this scene/state JSON")
@@ -52,14 +54,19 @@ def is_loopback(host: str) -> bool:
         return False
 
 
-def build_scene(args):
+def build_scene(args, tell=None):
+    """The starting scene from --state / --mesh / --resolution; ValueError with a message.
+    `tell(message)`: what the user should know once (see render.load_scene)."""
     from lightlab.app.render import load_scene
     from lightlab.app.scene_model import AppScene
     from lightlab.geometry import DEFAULT_RESOLUTIONS, NAMES
-    scene = load_scene(args.state) if args.state else AppScene.default()
+    scene = load_scene(args.state, tell) if args.state else AppScene.default()
     if args.mesh:
         if args.mesh not in NAMES:
-            raise ValueError(f"--mesh {args.mesh!r}: one of {', '.join(NAMES)}")
+            hint = ("; serve starts on a built-in mesh: load a mesh file in the lab (Scene and "
+                    "model, Mesh file) or with a saved --state" if os.path.exists(args.mesh) else "")
+            raise ValueError(f"--mesh {args.mesh!r}: not a built-in mesh (one of "
+                             f"{', '.join(NAMES)}){hint}")
         scene.mesh, scene.resolution = args.mesh, DEFAULT_RESOLUTIONS[args.mesh]
     if args.resolution is not None:
         from lightlab.app.controls import CONTROLS
@@ -71,11 +78,30 @@ def build_scene(args):
     return scene
 
 
+def _tell(message):
+    print(f"lightlab serve: {message}", file=sys.stderr, flush=True)
+
+
 def run(args) -> int:
-    if not (0 <= args.port <= 65535):
+    from lightlab.cliargs import choose_port, default_port
+    if args.port is not None and not (0 <= args.port <= 65535):
         print(f"lightlab serve: --port must be in 0..65535 (got {args.port})", file=sys.stderr)
         return 2
     from lightlab.app import classroom, files
+    if getattr(args, "classroom", False) and args.print_launcher_config:   # for elsewhere
+        try:
+            args.port = default_port() if args.port is None else args.port
+        except ValueError as e:
+            _tell(str(e))
+            return 2
+        return classroom.run(args)
+    try:
+        args.port, note = choose_port(args.host, args.port)
+    except ValueError as e:
+        _tell(str(e))
+        return 2
+    if note:
+        print(note, file=sys.stderr, flush=True)
     if getattr(args, "classroom", False):
         if not is_loopback(args.host):
             print(f"lightlab serve: warning: binding to {args.host}, not a loopback address: anyone "
@@ -83,9 +109,9 @@ def run(args) -> int:
         return classroom.run(args)
     try:
         files.configure_from_args(args)
-        scene = build_scene(args)
+        scene = build_scene(args, _tell)
     except ValueError as e:
-        print(f"lightlab serve: {e}", file=sys.stderr)
+        _tell(str(e))
         return 2
     if not is_loopback(args.host):
         print(f"lightlab serve: warning: binding to {args.host}, not a loopback address: anyone who "
@@ -107,9 +133,20 @@ def run(args) -> int:
     try:
         server.start(host=args.host, port=args.port, open_browser=False,
                      show_connection_info=False, timeout=0, disable_logging=True)
+    except OSError as e:                   # lost a race for the port, or a host not ours
+        _tell(listen_error(e, args.host, args.port))
+        return 2
     finally:
         sys.argv = argv
     return 0
+
+
+def listen_error(e: OSError, host, port) -> str:
+    """The one line for a server that could not listen on host:port."""
+    from lightlab.cliargs import busy_message, is_address_in_use
+    if is_address_in_use(e):
+        return busy_message(host, port)
+    return f"cannot listen on {host}:{port}: {e.strerror or e}"
 
 
 def _url_host(host):

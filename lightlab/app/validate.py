@@ -144,9 +144,10 @@ def apply_preset_name(scene: AppScene, face, name) -> Outcome:
     return apply_change(scene, f"{face}_preset" if face in ("front", "back") else face, name)
 
 
-def load_scene_dict(d) -> AppScene:
-    """A saved scene (or plain LightingState) dict -> AppScene; StateError names the field."""
-    sc = AppScene.from_dict(d)
+def load_scene_dict(d, notes: list | None = None) -> AppScene:
+    """A saved scene (or plain LightingState) dict -> AppScene; StateError names the field.
+    `notes` collects what the user should be told once (a missing "schema" key)."""
+    sc = AppScene.from_dict(d, notes)
     for key in ("mesh", "resolution"):
         c = CONTROLS[key]
         v = c.get(sc)

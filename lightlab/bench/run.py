@@ -145,7 +145,22 @@ def bench(scene_names, sizes, runs=5, mesa=True, progress=True):
     return rows
 
 
+def check_outputs(args) -> None:
+    """Every output file can be written (checked before minutes of benchmarking)."""
+    from lightlab.cliargs import output_file
+    for option, path, suffixes in (("--json", args.json, ()),
+                                   ("--plot", args.plot, (".png", ".svg", ".pdf")),
+                                   ("--markdown", args.markdown, ())):
+        if path:
+            output_file(path, option, suffixes)
+
+
 def run(args) -> int:
+    try:
+        check_outputs(args)
+    except ValueError as e:
+        print(f"lightlab bench: {e}", file=sys.stderr)
+        return 2
     if args.classroom:
         from lightlab.bench.classroom import run_classroom
         return run_classroom(args)

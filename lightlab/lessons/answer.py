@@ -36,6 +36,7 @@ class Answer:
     calls: tuple | None = None           # tuple of GLCall
     tasks: dict = field(default_factory=dict)
     overrides: dict | None = None        # applied to `state`, or to the lesson's start
+    notes: list = field(default_factory=list)   # to tell the user once (a missing "schema")
 
     def for_task(self, task_id: str) -> "Answer":
         own = self.tasks.get(task_id)
@@ -56,14 +57,14 @@ class Answer:
         return (self.state or start).merged(self.overrides)
 
 
-def _state(d, where, source):
+def _state(d, where, source, notes=None):
     if isinstance(d, LightingState):
         return d.copy()
     if not isinstance(d, dict):
         raise AnswerError(where or "state", d, "a state must be a LightingState object", source)
     d = {k: v for k, v in d.items() if k != "app"}
     try:
-        return LightingState.from_dict(d)
+        return LightingState.from_dict(d, notes)
     except StateError as e:
         p = e.path if e.path != "state" else ""
         raise AnswerError(".".join(x for x in (where, p) if x) or "state", e.value, e.why,
@@ -79,8 +80,11 @@ def _calls(d, where, source):
         raise AnswerError(f"{where}{e.path}", e.value, e.why, source) from None
 
 
-def parse_answer(data: Any, source: str = "answer", _nested: bool = False) -> Answer:
-    """An Answer from plain data (the parsed JSON), a LightingState or an Answer."""
+def parse_answer(data: Any, source: str = "answer", _nested: bool = False,
+                 _notes: list | None = None) -> Answer:
+    """An Answer from plain data (the parsed JSON), a LightingState or an Answer; its
+    `notes` say what to tell the user once (states without "schema")."""
+    notes = [] if _notes is None else _notes
     if isinstance(data, Answer):
         return data
     if isinstance(data, LightingState):
@@ -91,10 +95,10 @@ def parse_answer(data: Any, source: str = "answer", _nested: bool = False) -> An
         raise AnswerError("answer", data, "must be a state object, a wrapper"
                           " {\"state\": ..., \"calls\": ...} or a list of GL calls", source)
     if not any(k in data for k in WRAPPER_KEYS):
-        return Answer(state=_state(data, "", source))
-    ans = Answer()
+        return Answer(state=_state(data, "", source, notes), notes=notes)
+    ans = Answer(notes=notes)
     if "state" in data:
-        ans.state = _state(data["state"], "state", source)
+        ans.state = _state(data["state"], "state", source, notes)
     if "overrides" in data:
         if not isinstance(data["overrides"], dict):
             raise AnswerError("overrides", data["overrides"], "must be an object of state"
@@ -110,7 +114,7 @@ def parse_answer(data: Any, source: str = "answer", _nested: bool = False) -> An
             raise AnswerError("tasks", tasks, "must be an object {\"<task id>\": answer}", source)
         for tid, sub in tasks.items():
             try:
-                ans.tasks[str(tid)] = parse_answer(sub, source, _nested=True)
+                ans.tasks[str(tid)] = parse_answer(sub, source, _nested=True, _notes=notes)
             except AnswerError as e:
                 sep = "" if e.path.startswith("[") else "."
                 raise AnswerError(f"tasks.{tid}{sep}{e.path}".rstrip("."), e.value, e.why,
@@ -129,7 +133,8 @@ def load_answer(path) -> Answer:
     try:
         text = path.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as e:
-        raise AnswerError("(file)", src, f"cannot read: {e}", src) from None
+        why = e.strerror if isinstance(e, OSError) and e.strerror else str(e)
+        raise AnswerError("", None, f"cannot read: {why}", src) from None
     try:
         data = json.loads(text, parse_constant=_no_constants)
     except json.JSONDecodeError as e:

@@ -100,6 +100,8 @@ def _check(args) -> int:
     except KeyError as e:
         return _err(e.args[0])
     answer = load_answer(args.answer)
+    for note in answer.notes:
+        print(f"lightlab lessons: {args.answer}: {note}", file=sys.stderr)
     rep = check(L, answer, task)
     print(rep.to_json() if args.json else rep.format(verbose=not args.quiet))
     return 0 if rep.passed else 1

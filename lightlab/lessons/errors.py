@@ -33,4 +33,4 @@ class AnswerError(ValueError):
     def __init__(self, path: str, value: Any, why: str, source: str = "answer"):
         self.path, self.value, self.why, self.source = path, value, why, source
         got = "" if value is None else f" (got {short_repr(value)})"
-        super().__init__(f"{source}: {path}: {why}{got}")
+        super().__init__(f"{source}: {path + ': ' if path else ''}{why}{got}")

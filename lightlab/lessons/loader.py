@@ -619,7 +619,8 @@ def load(path) -> Lesson:
     try:
         raw = path.read_bytes().decode("utf-8")
     except (OSError, UnicodeDecodeError) as e:
-        raise LessonError(path, "", str(path), f"cannot read the file: {e}") from None
+        why = e.strerror if isinstance(e, OSError) and e.strerror else str(e)
+        raise LessonError(path, "", None, f"cannot read the file: {why}") from None
     try:
         data = tomllib.loads(raw)
     except tomllib.TOMLDecodeError as e:
