@@ -18,6 +18,7 @@ from lightlab.geometry import RESOLUTION_RANGES
 from lightlab.state import MAX_LIGHTS
 
 DRAWER_WIDTH = 460
+TITLE_TIP = "lightlab — the OpenGL lighting model (glLightModel, glLight, glMaterial), exactly"
 MESH_LABELS = {"teapot": "Utah teapot", "sphere": "Sphere", "torus": "Torus",
                "open_cylinder": "Open cylinder (two-sided demo)", "mobius": "Möbius strip",
                "plane": "Plane (finely tessellated)", "file": "Loaded file"}
@@ -76,7 +77,11 @@ def build(server, lab, client_render=False):
 
     state, ctrl = server.state, server.controller
     with SinglePageWithDrawerLayout(server, full_height=True) as layout:
-        layout.title.set_text("lightlab — the OpenGL lighting model")
+        layout.title.set_text("")
+        with layout.title:                 # short enough for 1280 px; the rest on wide screens
+            with html.Span(id="lightlab-title", title=TITLE_TIP):
+                html.Span("lightlab")
+                html.Span(" — the OpenGL lighting model", classes="d-none d-xl-inline")
         with layout.toolbar:
             v3.VSpacer()
             v3.VBtn("Default scene", click="trigger('reset', ['default'])", variant="text",

@@ -10,6 +10,9 @@ Facing is decided by VTK from the window-space winding, as in GL (CCW = front).
 
 MSAA and FXAA are off: a pixel is exactly the rasteriser's interpolation of the
 vertex colours (Gouraud), as in GL.
+
+The camera's view angle spans the shorter side of the view (vertical in a wide view,
+horizontal in a tall one), so a view narrowed by a drawer keeps the model framed.
 """
 from __future__ import annotations
 
@@ -78,6 +81,7 @@ class LabView:
         self._gizmos = []
         self._on_gizmo = on_gizmo
         self.colorize = None               # fn(ShadeResult, eye state) -> (front, back) | None
+        self.renderer.AddObserver("StartEvent", self._angle_on_shorter_side)
         self.set_mesh(mesh)
         if gizmos:
             self._make_gizmos()
@@ -133,6 +137,14 @@ class LabView:
         c.OrthogonalizeViewUp()
         self.plotter.camera_set = True          # else pyvista's first render resets it
         self.renderer.ResetCameraClippingRange()
+
+    def _angle_on_shorter_side(self, *_):
+        # The view angle spans the view's shorter side (VTK: the height, unless the view is
+        # taller than wide), so narrowing the view (a drawer opens, the window shrinks)
+        # never crops what the camera frames. Projection only: the modelview, hence every
+        # lit colour, is unchanged. Set before each render, so any size change is followed.
+        w, h = self.renderer.GetSize()
+        self.renderer.GetActiveCamera().SetUseHorizontalViewAngle(bool(0 < w < h))
 
     # ---- colours ----------------------------------------------------------------------
     def update(self, scene: AppScene, view=None) -> dict:
