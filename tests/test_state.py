@@ -194,9 +194,22 @@ def test_from_dict_unknown_key_names_it(keys, path):
 def test_from_dict_schema_checked():
     d = LightingState().to_dict()
     d["schema"] = 2
-    _fails(d, "schema", 2)
+    e = _fails(d, "schema", 2)
+    assert "newer lightlab" in str(e) and "reads schema 1" in str(e)
+    for bad in ("1", 0, True, None, 1.5):
+        d["schema"] = bad
+        e = _fails(d, "schema", bad)
+        assert "reads schema 1" in str(e)
+
+
+def test_from_dict_without_schema_reads_the_current_one_and_says_so_once():
+    d = LightingState().to_dict()
     del d["schema"]
-    _fails(d, "schema", None)
+    notes = []
+    assert LightingState.from_dict(d, notes) == LightingState()
+    LightingState.from_dict(d, notes)
+    assert notes == ['no "schema" key, read as the current schema 1']
+    assert LightingState.from_dict(d) == LightingState()          # no list: nothing said
 
 
 def test_from_dict_needs_an_object():
