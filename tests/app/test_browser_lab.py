@@ -318,9 +318,10 @@ def wait_camera_moved(served, cam0, timeout=30.0):
 def pixel_rays(cam: Camera, W, H):
     """World-space ray directions through every pixel centre, (H, W, 3), and the view matrix."""
     v = look_at(cam.position, cam.focal_point, cam.view_up)
-    t = math.tan(math.radians(cam.view_angle) / 2)           # VTK: vertical view angle
-    xs = ((np.arange(W) + 0.5) / W * 2 - 1) * t * W / H
-    ys = (1 - (np.arange(H) + 0.5) / H * 2) * t
+    t = math.tan(math.radians(cam.view_angle) / 2)           # the angle spans the shorter side
+    tx, ty = (t * W / H, t) if W >= H else (t, t * H / W)
+    xs = ((np.arange(W) + 0.5) / W * 2 - 1) * tx
+    ys = (1 - (np.arange(H) + 0.5) / H * 2) * ty
     d = np.stack(np.broadcast_arrays(xs[None, :], ys[:, None], -np.ones((1, 1))), axis=-1)
     d = d @ v[:3, :3]                                        # eye -> world (R^T d)
     return d / np.linalg.norm(d, axis=-1, keepdims=True), v
@@ -343,8 +344,9 @@ def project(cam: Camera, pts, W, H):
     v = look_at(cam.position, cam.focal_point, cam.view_up)
     e = np.asarray(pts, dtype=float) @ v[:3, :3].T + v[:3, 3]
     f = 1 / math.tan(math.radians(cam.view_angle) / 2)
-    x = (f * H / W * e[:, 0] / -e[:, 2] + 1) / 2 * W
-    y = (1 - f * e[:, 1] / -e[:, 2]) / 2 * H
+    fx, fy = (f * H / W, f) if W >= H else (f, f * W / H)   # the angle spans the shorter side
+    x = (fx * e[:, 0] / -e[:, 2] + 1) / 2 * W
+    y = (1 - fy * e[:, 1] / -e[:, 2]) / 2 * H
     return np.stack([x, y], axis=1)
 
 

@@ -64,11 +64,11 @@ def settle(pg, timeout=15.0):
     raise AssertionError("the view never settled")
 
 
-def wait_changed(pg, before, timeout=15.0):
+def wait_changed(pg, before, timeout=15.0, fraction=CHANGED):
     t0 = time.monotonic()
     while time.monotonic() - t0 < timeout:
         now = shot(pg)
-        if changed(before, now) > CHANGED:
+        if changed(before, now) > fraction:
             return now
         time.sleep(0.1)
     raise AssertionError(f"the view did not change within {timeout}s")
@@ -176,8 +176,9 @@ def _target_vertex(scene, mesh, size):
     p, n = sc.eye_geometry(mesh.points, mesh.normals, v)
     W, H = size
     f = 1 / math.tan(math.radians(sc.camera.view_angle) / 2)
-    px = (f * H / W * p[:, 0] / -p[:, 2] + 1) / 2 * W
-    py = (1 - f * p[:, 1] / -p[:, 2]) / 2 * H
+    fx, fy = (f * H / W, f) if W >= H else (f, f * W / H)   # the angle spans the shorter side
+    px = (fx * p[:, 0] / -p[:, 2] + 1) / 2 * W
+    py = (1 - fy * p[:, 1] / -p[:, 2]) / 2 * H
     nn = n / np.linalg.norm(n, axis=1, keepdims=True)
     score = np.hypot(px - 0.42 * W, py - 0.58 * H)
     score[nn[:, 2] < 0.6] = np.inf
@@ -226,7 +227,9 @@ def test_clicking_a_vertex_shows_the_cores_numbers_and_the_arrows(lab_page, serv
         text = pg.locator(f"#probe-arrow-{key}").inner_text()
         shown = [float(t) for t in text.rsplit("(", 1)[1].rstrip(")").split(",")]
         assert shown == pytest.approx(vec[key], abs=1e-4), key
-    wait_changed(pg, before)
+    # the arrows are thin: in the tall view (drawer open) the whole sphere is framed across
+    # the width, so they cover ~0.5 % of it; each one is checked below
+    wait_changed(pg, before, fraction=0.002)
     after = settle(pg)
     moved = np.abs(after - before).max(axis=2) > LEVEL
     for key, rgb in ARROW_COLORS.items():
