@@ -53,7 +53,9 @@ def main(argv=None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     cmd = "lightlab " + (argv[0] if argv and argv[0] in COMMANDS else "serve")
     try:
-        return _dispatch(argv)
+        rc = _dispatch(argv)
+        sys.stdout.flush()                 # a closed pipe shows here, not at interpreter exit
+        return rc
     except KeyboardInterrupt:
         print(file=sys.stderr)
         return EXIT_INTERRUPTED

@@ -33,11 +33,13 @@ def one_line(r, *needles, rc=2):
     return lines[0]
 
 
+@pytest.mark.parametrize("buffered", [False, True])
 @pytest.mark.parametrize("args", [["lessons", "list"], ["table", "--rows", "5"]])
-def test_a_closed_pipe_ends_quietly(args):
+def test_a_closed_pipe_ends_quietly(args, buffered):
+    env = {k: v for k, v in ENV.items() if not (buffered and k == "PYTHONUNBUFFERED")}
     # `lightlab lessons list | head -3`, with the reader gone before the first line
     p = subprocess.Popen([sys.executable, "-m", "lightlab.cli", *args], stdout=subprocess.PIPE,
-                         stderr=subprocess.PIPE, text=True, env=ENV)
+                         stderr=subprocess.PIPE, text=True, env=env)
     p.stdout.close()
     err = p.stderr.read()
     assert p.wait(timeout=60) == 141, err              # 128 + SIGPIPE, as standard tools
