@@ -16,10 +16,7 @@ import sys
 # The core's only BLAS call is a tiny (rows x factors) matrix product per block;
 # OpenBLAS threads only add synchronisation to it (measured), so one thread.
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
-# Without a display VTK tries X first and prints a warning before it falls back to EGL.
-if sys.platform.startswith("linux") and not (os.environ.get("DISPLAY")
-                                             or os.environ.get("WAYLAND_DISPLAY")):
-    os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkEGLRenderWindow")
+# (No display: `import lightlab` already picked VTK's EGL window, lightlab/display.py.)
 
 COMMANDS = {
     "serve": ("lightlab.app.serve", "serve the interactive lab in the browser (default)"),
