@@ -47,7 +47,13 @@ def main(argv=None) -> int:
         mod.add_arguments(sub.add_parser(name, help=help_))
     if not argv or argv[0].startswith("-") and argv[0] not in ("-h", "--help"):
         argv = [("serve" if "serve" in mods else "table")] + argv
+    extra = None
+    if argv[:1] == ["run"] and "--" in argv:          # lightlab run P.py [options] -- P's args
+        k = argv.index("--")
+        argv, extra = argv[:k], argv[k + 1:]
     args = p.parse_args(argv)
+    if extra is not None:
+        args.program_args = list(args.program_args or []) + extra
     return int(mods[args.cmd].run(args) or 0)
 
 

@@ -44,12 +44,12 @@ def test_the_real_opengl_modules_come_back():
 def test_a_program_that_raises(tmp_path, capsys):
     prog = tmp_path / "bad.py"
     prog.write_text("from OpenGL.GL import *\nglEnable(GL_LIGHTING)\n\n"
-                    "def display():\n    glLightfv(GL_LIGHT0, GL_POSITION, [1, 2])\n"
+                    "def display():\n    glLightfv(GL_LIGHT0, GL_POSITION, [1, 2, 'x', 0])\n"
                     "display()\nraise RuntimeError('student bug')\n")
     out = tmp_path / "s.json"
     assert main(["run", str(prog), "--state-out", str(out)]) == 1
     err = capsys.readouterr().err
-    assert "line 5, in display" in err and "position needs 4 values, got 2" in err
+    assert "line 5, in display" in err and "could not convert string to float" in err
     assert "nothing was written" in err
     prog.write_text("from OpenGL.GLUT import *\nglutSolidTeapot(1.0)\nraise RuntimeError('bug')\n")
     assert main(["run", str(prog), "--state-out", str(out)]) == 1

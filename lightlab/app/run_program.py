@@ -1,6 +1,7 @@
 """`lightlab run PROGRAM.py`: a PyOpenGL program run on lightlab, its draw calls captured.
 
     lightlab run teapots.py --state-out teapots.json --render teapots.png
+    lightlab run stereoDemo.py --render out.png -- ANAGLYPH    (after --: the program's sys.argv)
 
 The program runs with lightlab's GL, GLU and a GLUT stand-in in place of PyOpenGL
 (lightlab.gl.runner: reshape and one display pass, no window). Printed: one line per draw
@@ -26,6 +27,9 @@ import numpy as np
 
 def add_arguments(p):
     p.add_argument("program", metavar="PROGRAM.py", help="a PyOpenGL program (OpenGL.GL/GLU/GLUT)")
+    p.add_argument("program_args", nargs="*", metavar="ARG", help="the program's own "
+                   "arguments, its sys.argv[1:]: after `--` when lightlab options follow "
+                   "PROGRAM.py (lightlab run demo.py --render out.png -- ANAGLYPH)")
     p.add_argument("--render", metavar="OUT.png", help="render the captured draw calls to a PNG")
     p.add_argument("--state-out", metavar="F.json", help="write the state at every draw call")
     p.add_argument("--size", metavar="WxH", help="window size (default: the program's "
@@ -158,7 +162,8 @@ def run(args) -> int:
               file=sys.stderr)
         return 2
     try:
-        result = run_program(args.program, window_size=size)
+        result = run_program(args.program, window_size=size,
+                             argv=args.program_args or ())
     except FileNotFoundError as e:
         print(f"lightlab run: {e}", file=sys.stderr)
         return 2
@@ -174,6 +179,8 @@ def run(args) -> int:
     if m.ignored:
         print("ignored: " + ", ".join(k + (f" x{n}" if n > 1 else "") for k, n in
                                       m.ignored.items()))
+    for ln, text in m.warnings:
+        print(f"warning, line {ln}: {text}")
     errs = _errors_text(m)
     if errs:
         print("GL errors:\n" + "\n".join(errs))

@@ -163,6 +163,7 @@ class CodeResult:
     clear_color: tuple | None   # None: glClearColor never called
     errors: list                # [(line, function, GL error name)]
     python: bool
+    warnings: list = ()         # [(line, text)]: what GL leaves undefined (short arrays)
 
     def summary(self) -> str:
         parts = [f"applied {len(self.calls)} calls"]
@@ -171,6 +172,8 @@ class CodeResult:
         if self.ignored:
             parts.append("ignored: " + ", ".join(
                 f"{k}" + (f" x{n}" if n > 1 else "") for k, n in self.ignored.items()))
+        for line, text in self.warnings:
+            parts.append(f"warning, line {line}: {text}")
         return "; ".join(parts)
 
 
@@ -190,7 +193,7 @@ def read_code(text: str, index_mode: bool = False, strict: bool = True) -> CodeR
                         "applied")
     clear = m.ctx.clear_color if "glClearColor" in {c[1] for c in it.calls} else None
     return CodeResult(m.ctx.state(), it.calls, dict(m.ignored), m.draws, m.ctx.shade_model,
-                      clear, errors, it.py)
+                      clear, errors, it.py, list(m.warnings))
 
 
 def parse(text: str) -> list:

@@ -18,6 +18,11 @@
   face and clear colour, and what was drawn.
 - Any other GL 1.x / GLU / GLUT function is accepted and listed in `ignored` (name -> count);
   a name that is none of them raises UnknownCall.
+- A glLight*v / glMaterial*v / glLightModel*v array shorter than GL reads (a 3-value
+  ambient or position, as the Red Book's fog.c and many NeHe ports pass) is undefined in
+  GL: it reads past the array. The Machine reads the missing values as 0 (what PyOpenGL on
+  Mesa gave in our check, tests/conformance/test_programs_mesa.py) and keeps a warning
+  naming the line: a 3-value position becomes a directional light. glGen* return names.
 """
 from __future__ import annotations
 
@@ -53,6 +58,14 @@ _NOT_COMPILED = {"glGenLists", "glDeleteLists", "glIsList", "glNewList", "glEndL
                  "glPixelStorei", "glPixelStoref", "glFlush", "glFinish", "glGetError",
                  "glIsEnabled", "glVertexPointer", "glNormalPointer", "glColorPointer",
                  "glEnableClientState", "glDisableClientState", "glInterleavedArrays"}
+_VECTOR_CALLS = {"glLightfv": 2, "glLightiv": 2, "glMaterialfv": 2, "glMaterialiv": 2,
+                 "glLightModelfv": 1, "glLightModeliv": 1}       # -> index of the array
+_LIGHT_SIZES = {C.GL_AMBIENT: 4, C.GL_DIFFUSE: 4, C.GL_SPECULAR: 4, C.GL_POSITION: 4,
+                C.GL_SPOT_DIRECTION: 3}
+_MATERIAL_SIZES = {C.GL_AMBIENT: 4, C.GL_DIFFUSE: 4, C.GL_SPECULAR: 4, C.GL_EMISSION: 4,
+                   C.GL_AMBIENT_AND_DIFFUSE: 4, C.GL_COLOR_INDEXES: 3}
+_MODEL_SIZES = {C.GL_LIGHT_MODEL_AMBIENT: 4}
+_GEN_NAMES = ("glGenTextures",)
 _GLUT_VALUES = {"glutCreateWindow": 1, "glutGetWindow": 1, "glutCreateMenu": 1,
                 "glutGetModifiers": 0, "glutDeviceGet": 0, "glutLayerGet": 0,
                 "glutExtensionSupported": 0}
@@ -122,6 +135,7 @@ class Machine:
     draws: list = field(default_factory=list)
     ignored: dict = field(default_factory=dict)
     gl_errors: list = field(default_factory=list)     # (line, call, error code)
+    warnings: list = field(default_factory=list)      # (line, text): undefined in GL
     callbacks: dict = field(default_factory=dict)
     invoke: object = None          # fn(callback, *args): how to call a program's callback
     main_loop_ran: bool = False
@@ -132,6 +146,7 @@ class Machine:
         self._next_list = 1
         self._nesting = 0
         self._recorded = 0
+        self._next_name = {}
         self.line = None
 
     # ---- the entry point -------------------------------------------------------------------
@@ -155,7 +170,11 @@ class Machine:
     def _run(self, name, args, line):
         self.line = line
         before = self.ctx._error
+        if name in _VECTOR_CALLS:
+            args = self._complete_vector(name, tuple(args), line)
         h = getattr(self, "_h_" + name, None)
+        if h is None and name in _GEN_NAMES:
+            h = lambda *a: self._gen_names(name, *a)        # noqa: E731
         if h is not None:
             out = h(*args)
         elif name.startswith(("glutSolid", "glutWire")) and name[9 if name[4] == "S" else 8:] \
@@ -179,6 +198,46 @@ class Machine:
         if not before and self.ctx._error:
             self.gl_errors.append((line, name, self.ctx._error))
         return out
+
+    def _complete_vector(self, name, args, line):
+        """`args` with a short array padded by zeros (see the module docstring)."""
+        k = _VECTOR_CALLS[name]
+        if len(args) != k + 1:
+            return args
+        pname = args[k - 1]
+        sizes = _MODEL_SIZES if k == 1 else _LIGHT_SIZES if "Light" in name else _MATERIAL_SIZES
+        n = sizes.get(int(pname), 1) if isinstance(pname, (int, np.integer)) else 1
+        if not isinstance(args[k], (list, tuple, np.ndarray, int, float)) or \
+                isinstance(args[k], bool):
+            return args
+        try:
+            v = np.asarray(args[k], dtype=np.float64).reshape(-1)
+        except (TypeError, ValueError):
+            return args
+        if 0 < v.size < n:
+            what = {v_: k_ for k_, v_ in ENUMS.items() if k_.startswith("GL_")}.get(int(pname))
+            self.warnings.append((line, f"{name}({what}) given {v.size} value"
+                                  f"{'s' * (v.size != 1)}, GL reads {n}: the rest is memory "
+                                  f"past the array (undefined; read as 0 here"
+                                  + (", so the light is directional)" if
+                                     int(pname) == C.GL_POSITION and v.size == 3 else ")")))
+            v = np.concatenate([v, np.zeros(n - v.size)])
+            return args[:k] + (v.tolist(),)
+        return args
+
+    def _gen_names(self, name, n, *out):
+        """glGenTextures(n) and the like: n fresh names (PyOpenGL: one int for n == 1)."""
+        self._ignore(name)
+        n = int(n)
+        if n < 0:
+            self.ctx._set_error(C.GL_INVALID_VALUE)
+            return None
+        first = self._next_name.get(name, 1)
+        self._next_name[name] = first + n
+        ids = list(range(first, first + n))
+        if out and isinstance(out[0], list):
+            out[0][:n] = ids
+        return ids[0] if n == 1 else np.array(ids, dtype=np.uint32)
 
     def _ignore(self, name):
         self.ignored[name] = self.ignored.get(name, 0) + 1

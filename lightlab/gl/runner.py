@@ -12,6 +12,7 @@ This executes the user's own program, with their rights, on their machine: it is
 """
 from __future__ import annotations
 
+import ctypes
 import os
 import runpy
 import sys
@@ -26,7 +27,17 @@ from lightlab.gl.program import Machine
 _GLUT_FONTS = ("GLUT_STROKE_ROMAN", "GLUT_STROKE_MONO_ROMAN", "GLUT_BITMAP_9_BY_15",
                "GLUT_BITMAP_8_BY_13", "GLUT_BITMAP_TIMES_ROMAN_10", "GLUT_BITMAP_TIMES_ROMAN_24",
                "GLUT_BITMAP_HELVETICA_10", "GLUT_BITMAP_HELVETICA_12", "GLUT_BITMAP_HELVETICA_18")
-_MODULE_NAMES = ("OpenGL", "OpenGL.GL", "OpenGL.GLU", "OpenGL.GLUT")
+_MODULE_NAMES = ("OpenGL", "OpenGL.GL", "OpenGL.GLU", "OpenGL.GLUT", "OpenGL.constants",
+                 "OpenGL._bytes")
+# PyOpenGL's ctypes type names (OpenGL.constants, also in OpenGL.GL): programs build arrays
+# with them (GLfloat_4(1, 1, 1, 1), (GLfloat * 4)(...)); their values reach lightlab as numbers.
+_CTYPES = {"GLfloat": ctypes.c_float, "GLdouble": ctypes.c_double, "GLint": ctypes.c_int,
+           "GLuint": ctypes.c_uint, "GLenum": ctypes.c_uint, "GLboolean": ctypes.c_ubyte,
+           "GLbyte": ctypes.c_byte, "GLubyte": ctypes.c_ubyte, "GLshort": ctypes.c_short,
+           "GLushort": ctypes.c_ushort, "GLsizei": ctypes.c_int, "GLclampf": ctypes.c_float,
+           "GLclampd": ctypes.c_double, "GLbitfield": ctypes.c_uint, "GLchar": ctypes.c_char}
+_CTYPES.update({f"{k}_{n}": _CTYPES[k] * n for k in ("GLfloat", "GLdouble") for n in (2, 3, 4)})
+_CTYPES["GLubyte_3"] = ctypes.c_ubyte * 3
 
 
 class ProgramError(RuntimeError):
@@ -53,6 +64,7 @@ class RunResult:
                 "draws": [d.to_dict() for d in m.draws],
                 "ignored": dict(m.ignored),
                 "gl_errors": [{"line": ln, "call": fn, "error": e} for ln, fn, e in m.errors()],
+                "warnings": [{"line": ln, "text": t} for ln, t in m.warnings],
                 "shade_model": m.ctx.shade_model, "clear_color": list(m.ctx.clear_color)}
 
 
@@ -85,8 +97,22 @@ def _caller_line(m):
     return None
 
 
+def _as_8_bit(x, encoding="utf-8"):
+    return x.encode(encoding) if isinstance(x, str) else bytes(x)
+
+
+def _plain_arg(a):
+    """A ctypes number or array (GLfloat(1), GLfloat_4(...)) as Python numbers."""
+    if isinstance(a, ctypes._SimpleCData):
+        return a.value
+    if isinstance(a, ctypes.Array):
+        return [_plain_arg(x) for x in a]
+    return a
+
+
 def _function(m, name):
     def fn(*args):
+        args = tuple(_plain_arg(a) for a in args)
         return m.call(name, args, _caller_line(m))
     fn.__name__ = name
     fn.__qualname__ = name
@@ -114,6 +140,16 @@ def stand_in_modules(m: Machine) -> dict:
         for k, v in ENUMS.items():
             if k.startswith(prefix) and (prefix != "GL_" or not k.startswith(("GLU_", "GLUT_"))):
                 setattr(mod, k, v)
+        for k, t in _CTYPES.items():                 # PyOpenGL's star-exports have them
+            setattr(mod, k, t)
+        mod.as_8_bit = _as_8_bit
+        mod.__dict__.update(ctypes=ctypes, sizeof=ctypes.sizeof, c_int=ctypes.c_int,
+                            c_char_p=ctypes.c_char_p, c_void_p=ctypes.c_void_p,
+                            c_ubyte=ctypes.c_ubyte, bytes=bytes, unicode=str, long=int,
+                            integer_types=(int,))
+        if sub == "GLUT":              # PyOpenGL's GLUT star-exports the modules it imports:
+            import logging             # programs (its own stereo demo) use sys.argv unimported
+            mod.__dict__.update(sys=sys, os=os, traceback=traceback, logging=logging)
         if sub == "GL":
             for name in ("glColor", "glVertex", "glNormal", "glRotate", "glTranslate",
                          "glScale", "glLight", "glMaterial", "glLightModel"):
@@ -124,6 +160,18 @@ def stand_in_modules(m: Machine) -> dict:
         mod.__all__ = [k for k in vars(mod) if not k.startswith("_")]
         setattr(pkg, sub, mod)
         mods[f"OpenGL.{sub}"] = mod
+    const = types.ModuleType("OpenGL.constants", "lightlab run's stand-in: PyOpenGL's types")
+    const.__dict__.update(_CTYPES, GL_TRUE=1, GL_FALSE=0, GLvoid=None)
+    by = types.ModuleType("OpenGL._bytes", "lightlab run's stand-in: PyOpenGL's str helpers")
+    by.__dict__.update(as_8_bit=_as_8_bit, as_str=lambda x, encoding="utf-8": x.decode(encoding) if
+        isinstance(x, bytes) else str(x), bytes=bytes, unicode=str, long=int,
+        integer_types=(int,), STR_IS_BYTES=False, STR_IS_UNICODE=True)
+    by.as_unicode = by.as_str
+    for mod in (const, by):
+        mod.__all__ = [k for k in vars(mod) if not k.startswith("_")]
+    pkg.constants, pkg._bytes = const, by
+    mods["OpenGL.GL"].constants = const
+    mods.update({"OpenGL.constants": const, "OpenGL._bytes": by})
     return mods
 
 
@@ -137,9 +185,9 @@ class _Refuse:
         return None
 
 
-def run_program(path, window_size=None) -> RunResult:
-    """Run the PyOpenGL program at `path` on lightlab. ProgramError if it raises (a
-    SystemExit with code 0 / None is a normal end)."""
+def run_program(path, window_size=None, argv=()) -> RunResult:
+    """Run the PyOpenGL program at `path` on lightlab, `sys.argv` = [path, *argv].
+    ProgramError if it raises (a SystemExit with code 0 / None is a normal end)."""
     path = os.path.abspath(path)
     if not os.path.isfile(path):
         raise FileNotFoundError(f"{path}: no such file")
@@ -154,8 +202,8 @@ def run_program(path, window_size=None) -> RunResult:
     finder = _Refuse()
     sys.modules.update(stand_in_modules(m))
     sys.meta_path.insert(0, finder)
-    argv = sys.argv
-    sys.argv = [path]
+    saved_argv = sys.argv
+    sys.argv = [path, *map(str, argv)]
     try:
         runpy.run_path(path, run_name="__main__")
     except SystemExit as e:
@@ -170,7 +218,7 @@ def run_program(path, window_size=None) -> RunResult:
         text = "".join(traceback.format_exception(type(e), e, tb or e.__traceback__))
         raise ProgramError(path, text) from None
     finally:
-        sys.argv = argv
+        sys.argv = saved_argv
         sys.meta_path.remove(finder)
         for k in _MODULE_NAMES:
             sys.modules.pop(k, None)
