@@ -204,3 +204,49 @@ def test_code_view_applies_a_whole_program_and_keeps_the_scene_on_error():
     assert AppScene.from_dict(out.scene.to_dict()).background == (0.0, 0.1, 0.1)
     bad = codeview.apply_code(sc, "glShadeModel(GL_FLAT);\nglLightf(GL_LIGHT0, GL_SPOT_CUTOFF, 95);")
     assert not bad.ok and "line 2" in bad.message and bad.scene is sc
+
+
+def test_c_preprocessor_conditionals_and_globals():
+    """#define constants (also inside an initialiser list), CALLBACK, ?:, an assignment
+    in a while condition, zero-initialised globals, a 3-value ambient (warned)."""
+    r = run("preproc.c")
+    assert len(r.draws) == 1 and r.errors == []
+    d = r.draws[0]
+    s = d.state
+    assert d.name == "glutSolidCone"                 # wire == 0 at start: the else branch
+    assert d.args == {"base": 1.0, "height": 2.0, "slices": 16, "stacks": 4}
+    assert s.front.diffuse == pytest.approx((1.0, 0.2, 0.1, 1.0))
+    assert s.front.shininess == 32.0                 # SHINE = (0.25 * 128.0)
+    assert s.front.ambient == pytest.approx((0.1, 0.1, 0.1, 0.0))   # the 4th read as 0
+    assert [L.enabled for L in s.lights[:3]] == [True, True, False]  # NLIGHTS = 2
+    assert (s.lights[0].spot_cutoff, s.lights[1].spot_cutoff) == (180.0, 30.0)
+    assert s.model.two_side
+    np.testing.assert_allclose(d.modelview, np.eye(4))          # spin starts at 0
+    assert len(r.warnings) == 1
+    line, text = r.warnings[0]
+    assert (PROGRAMS / "preproc.c").read_text().split("\n")[line - 1].strip() == \
+        "glMaterialfv(GL_FRONT, GL_AMBIENT, dim);"
+    assert "GL_AMBIENT" in text and "given 3 values, GL reads 4" in text
+    assert f"warning, line {line}" in r.summary()
+
+
+def test_short_position_is_directional_with_a_warning():
+    r = read_code("GLfloat p[] = {0.0, 1.0, 1.0};\nglLightfv(GL_LIGHT0, GL_POSITION, p);\n")
+    assert r.state.lights[0].position == (0.0, 1.0, 1.0, 0.0)
+    assert r.warnings and "directional" in r.warnings[0][1] and r.warnings[0][0] == 2
+    r = read_code("glLightfv(GL_LIGHT0, GL_POSITION, (0.0, 1.0, 1.0, 1.0, 9.0))\n")
+    assert r.state.lights[0].position == (0.0, 1.0, 1.0, 1.0) and not r.warnings
+
+
+def test_macros_ternaries_and_includes():
+    r = read_code("#define A 2\n#define B (A * A)\n#define SELF SELF\n"
+                  "glLightf(GL_LIGHT0, GL_SPOT_EXPONENT, B > 3 ? B : 0);\n")
+    assert r.state.lights[0].spot_exponent == 4.0
+    with pytest.raises(CodeError, match="SELF is not defined"):     # never inside itself
+        read_code("#define SELF SELF\nglLightf(GL_LIGHT0, GL_SPOT_EXPONENT, SELF);\n")
+    with pytest.raises(CodeError, match=r'line 2: .*from jitter.h, not pasted'):
+        read_code('#include "jitter.h"\nglTranslatef(j8[0].x, 0.0, 0.0);\n')
+    r = read_code("e = 2.0\nglLightf(GL_LIGHT0, GL_SPOT_EXPONENT, e * 3 if e > 1 else 0)\n")
+    assert r.python and r.state.lights[0].spot_exponent == 6.0
+    with pytest.raises(CodeError, match="line 1: #define X"):
+        read_code("#define X \"abc\nglFlush();\n")

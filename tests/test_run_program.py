@@ -3,6 +3,7 @@ import json
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from lightlab.cli import main
@@ -77,3 +78,33 @@ def test_render_writes_a_png(tmp_path):
     assert img.shape == (160, 160, 3)
     assert tuple(img[2, 2]) == (26, 26, 51)                  # glClearColor(0.1, 0.1, 0.2)
     assert img[80, 80].mean() > 60                           # the lit sphere in the middle
+
+
+def test_pyopengl_idioms_ctypes_numpy_gentextures_and_argv(capsys):
+    """tests/programs/ctypes_lights.py (also checked against Mesa): ctypes arrays reach the
+    state as numbers, the program's own argument reaches its sys.argv."""
+    plain = run_program(PROGRAMS / "ctypes_lights.py")
+    shiny = run_program(PROGRAMS / "ctypes_lights.py", argv=["shiny"])
+    s = plain.draws[0].state
+    assert s.lights[0].position == (1.0, 2.0, 3.0, 0.0)
+    np.testing.assert_allclose(s.lights[0].diffuse, (0.9, 0.8, 0.7, 1.0), rtol=1e-7)
+    assert s.lights[0].attenuation == (1.0, 0.5, 0.0)
+    assert (s.front.shininess, shiny.draws[0].state.front.shininess) == (10.0, 100.0)
+    assert plain.machine.ignored["glBindTexture"] == 1
+    assert main(["run", str(PROGRAMS / "ctypes_lights.py"), "--size", "64x48", "--", "shiny"]) == 0
+    assert "2 draw calls" in capsys.readouterr().out
+
+
+def test_pyopengl_star_exports_and_short_arrays(tmp_path, capsys):
+    prog = tmp_path / "quirks.py"
+    prog.write_text("from OpenGL.GL import *\nfrom OpenGL.GLUT import *\n"
+                    "from OpenGL._bytes import as_8_bit\n"
+                    "assert as_8_bit('z') == b'z' and sys.argv[1:] == ['a', 'b']\n"
+                    "assert glGenTextures(1) == 1 and list(glGenTextures(2)) == [2, 3]\n"
+                    "glLightfv(GL_LIGHT1, GL_AMBIENT, (0.5, 0.5, 0.5))\n"
+                    "glutSolidSphere(1.0, 8, 8)\n")
+    r = run_program(prog, argv=["a", "b"])
+    assert r.draws[0].state.lights[1].ambient == (0.5, 0.5, 0.5, 0.0)
+    assert r.machine.warnings[0][0] == 6 and r.to_dict()["warnings"][0]["line"] == 6
+    assert main(["run", str(prog), "--", "a", "b"]) == 0
+    assert "warning, line 6: glLightfv(GL_AMBIENT) given 3 values" in capsys.readouterr().out

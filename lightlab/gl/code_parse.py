@@ -5,7 +5,9 @@ Read: function definitions (C headers and braces, Python `def` and indentation),
 declarations (`static const GLfloat v[] = {...};`, `int spin = 0;`), assignments
 (`=`, `+=`..., `++`, subscripts), calls, `if`/`else`, `for` (C and `for i in range(...)`),
 `while`, `return`, `break`, `continue`, `pass`; expressions with + - * / % unary,
-comparisons, `&& || and or not !`, bitwise `| & ^ ~ << >>`, casts `(GLdouble) x`, C brace
+comparisons, `&& || and or not !`, bitwise `| & ^ ~ << >>`, conditionals (`c ? a : b`,
+`a if c else b`), casts `(GLdouble) x`, C's object-like `#define NAME value` (expanded
+where NAME is used; function-like macros are not), calling conventions (CALLBACK), C brace
 initialisers, Python lists and tuples, subscripts and `module.name`. What a lighting setup
 never needs (`switch`, classes, lambdas, comprehensions) is read only inside a function
 that does not run, where it is skipped; anywhere else it is refused, naming the line.
@@ -21,8 +23,13 @@ from lightlab.gl.code_lex import CodeError, Token, tokenize
 C_TYPES = {"void", "GLfloat", "GLdouble", "GLint", "GLuint", "GLenum", "GLboolean", "GLbyte",
            "GLubyte", "GLshort", "GLushort", "GLsizei", "GLclampf", "GLclampd", "GLbitfield",
            "GLvoid", "float", "double", "int", "long", "short", "char", "bool", "size_t",
-           "unsigned", "signed", "GLUquadric", "GLUquadricObj"}
-C_QUALIFIERS = {"static", "const", "extern", "register", "volatile", "inline", "struct"}
+           "unsigned", "signed", "GLUquadric", "GLUquadricObj", "GLUnurbs", "GLUnurbsObj",
+           "GLUtesselator", "GLUtesselatorObj", "GLUtriangulatorObj"}
+C_QUALIFIERS = {"static", "const", "extern", "register", "volatile", "inline", "struct",
+                "CALLBACK", "APIENTRY", "GLAPIENTRY", "WINAPI", "GLUTCALLBACK", "__stdcall",
+                "__cdecl"}                   # calling conventions: empty macros off Windows
+MAX_MACRO_DEPTH = 16
+_DEFINE = re.compile(r"^[ \t]*#[ \t]*define[ \t]+([A-Za-z_]\w*)(\(?)([^\n]*)$", re.M)
 _ASSIGN = {"=", "+=", "-=", "*=", "/=", "%=", "|=", "&=", "^="}
 _BINARY = [("||", "or"), ("&&", "and"), ("|",), ("^",), ("&",), ("==", "!=", "<", "<=", ">", ">="),
            ("<<", ">>"), ("+", "-"), ("*", "/", "%", "//")]
@@ -45,6 +52,8 @@ class Parser:
         self.toks = tokenize(text)
         self.py = detect_python(text)
         self.i = 0
+        if not self.py:
+            self.toks = expand_macros(self.toks, c_macros(text, self.lines))
 
     # ---- token helpers ---------------------------------------------------------------
     @property
@@ -397,7 +406,20 @@ class Parser:
         return e
 
     def expr(self):
-        return self.binary(0)
+        e = self.binary(0)
+        if not self.py and self.is_op("?"):                   # C: c ? a : b
+            self.next()
+            a = self.expr()
+            self.expect(":")
+            return ("cond", e, a, self.expr())
+        if self.py and self.is_name("if") and not self.tok.first:    # a if c else b
+            self.next()
+            c = self.binary(0)
+            if not self.is_name("else"):
+                self.error("expected 'else' in a conditional expression")
+            self.next()
+            return ("cond", c, e, self.expr())
+        return e
 
     def binary(self, level):
         if level == len(_BINARY):
@@ -501,6 +523,9 @@ class Parser:
             items, trailing = [], False
             while not self.is_op(close):
                 items.append(self.expr())
+                if not self.py and close == ")" and self.is_op(*_ASSIGN):   # while ((e = f()))
+                    op = self.next().value
+                    items[-1] = ("setexpr", items[-1], op, self.expr())
                 if self.is_name("for"):
                     self.error("comprehensions are not read")
                 trailing = False
@@ -517,6 +542,44 @@ class Parser:
         if t.kind == "end":
             self.error("the code ends in the middle of an expression", self.toks[self.i - 1])
         self.error(f"unexpected {t.value!r}")
+
+
+def c_macros(text, lines):
+    """{name: [Token]} of the object-like `#define NAME body` lines of C text."""
+    macros = {}
+    for m in _DEFINE.finditer(text):
+        if m.group(2):
+            continue                                   # NAME(args): not expanded
+        line = text.count("\n", 0, m.start()) + 1
+        try:
+            body = tokenize(m.group(3))[:-1]
+        except CodeError as e:
+            raise CodeError(line, lines[line - 1], f"#define {m.group(1)}: {e}") from None
+        macros[m.group(1)] = body
+    return macros
+
+
+def expand_macros(toks, macros):
+    """`toks` with every macro name replaced by its body (at the name's line), bodies
+    expanded in turn, a macro never inside itself (C's rule), MAX_MACRO_DEPTH deep."""
+    if not macros:
+        return toks
+    out = []
+
+    def put(t, first, line, indent, active):
+        if t.kind == "name" and t.value in macros and t.value not in active:
+            if len(active) >= MAX_MACRO_DEPTH:
+                raise CodeError(line, "", f"macros expand more than {MAX_MACRO_DEPTH} deep")
+            for k, b in enumerate(macros[t.value]):
+                put(b, first and k == 0, line, indent, active | {t.value})
+            return
+        if len(out) > 100_000:
+            raise CodeError(line, "", "macros expand to more than 100,000 tokens")
+        out.append(Token(t.kind, t.value, line, first, indent))
+
+    for t in toks:
+        put(t, t.first, t.line, t.indent, frozenset())
+    return out
 
 
 def parse_program(text: str):

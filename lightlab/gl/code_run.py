@@ -18,6 +18,7 @@ models is listed in `ignored` without evaluating its arguments.
 from __future__ import annotations
 
 import math
+import re
 
 import numpy as np
 
@@ -40,6 +41,9 @@ _MATH = {"sin": math.sin, "cos": math.cos, "tan": math.tan, "sqrt": math.sqrt, "
 _MATH_CONSTS = {"M_PI": math.pi, "pi": math.pi, "M_PI_2": math.pi / 2, "True": 1, "False": 0,
                 "true": 1, "false": 0, "None": None, "NULL": 0, "__name__": "__main__"}
 _MODULES = {"math", "GL", "GLU", "GLUT", "OpenGL", "gl", "glu", "glut", "np", "numpy", "sys"}
+_ZERO_INIT = {"GLfloat", "GLdouble", "GLint", "GLuint", "GLenum", "GLboolean", "GLbyte", "GLubyte",
+              "GLshort", "GLushort", "GLsizei", "GLclampf", "GLclampd", "GLbitfield", "float",
+              "double", "int", "long", "short", "char", "bool", "size_t", "unsigned", "signed"}
 _ARRAYS = {"array", "asarray", "float32", "float64"}       # numpy.array([...], 'f') -> the list
 
 
@@ -67,6 +71,8 @@ class Interpreter:
 
     def __init__(self, text, machine=None):
         self.stmts, self.py, self.lines = parse_program(text)
+        self.includes = [] if self.py else re.findall(r'^[ \t]*#[ \t]*include[ \t]*"([^"]+)"',
+                                                      text, re.M)
         self.m = machine or Machine()
         self.m.invoke = self.invoke
         self.globals = {}
@@ -210,6 +216,8 @@ class Interpreter:
                 value = self.pad(list(value), sizes)
         else:
             value = None if init is None else self.eval(init)
+            if value is None and not self.frames and ctype in _ZERO_INIT:
+                value = 0                          # C: file-scope variables start at zero
             if isinstance(value, (int, float)) and not isinstance(value, bool):
                 value = self.cast(ctype, value)
         scope = self.frames[-1] if self.frames else self.globals
@@ -303,6 +311,15 @@ class Interpreter:
             return self.call(e)
         if k == "chain":
             return self.eval(e[2])
+        if k == "setexpr":                                 # C: (x = value) is the value
+            _, target, op, rhs = e
+            v = self.eval(rhs)
+            if op != "=":
+                v = self.arith(op[:-1], self.eval(target), v)
+            self.assign(target, v)
+            return v
+        if k == "cond":
+            return self.eval(e[2]) if self.truth(self.eval(e[1])) else self.eval(e[3])
         self.error(f"cannot evaluate {k}")                # pragma: no cover
 
     def check_name(self, name):
@@ -322,7 +339,9 @@ class Interpreter:
         elif name in _MATH_CONSTS:
             return _MATH_CONSTS[name]
         else:
-            self.error(f"{name} is not defined (not a variable, function or GL constant)")
+            hint = f" (from {', '.join(self.includes)}, not pasted?)" if self.includes else ""
+            self.error(f"{name} is not defined (not a variable, function or GL constant)"
+                       + hint)
         if v is None and not self.py:
             self.error(f"{name} has no value yet")
         return v

@@ -61,8 +61,9 @@ def read_state(g):
     }
 
 
-def run_on_mesa(g, path, window_size=(300, 300)):
-    """[(draw name, state dict)] of the program at `path`, run on Mesa with GLUT stubbed."""
+def run_on_mesa(g, path, window_size=(300, 300), argv=()):
+    """[(draw name, state dict)] of the program at `path` (sys.argv [path, *argv]), run on
+    Mesa with GLUT stubbed."""
     G = mesa_mod._CTX["GL"]
     import OpenGL.GL as real_gl
     draws, lists, compiling = [], {}, []
@@ -121,9 +122,11 @@ def run_on_mesa(g, path, window_size=(300, 300)):
     saved = {k: sys.modules.get(k) for k in ("OpenGL.GL", "OpenGL.GLUT")}
     sys.modules["OpenGL.GL"], sys.modules["OpenGL.GLUT"] = gl, glut
     G.glPushAttrib(G.GL_ALL_ATTRIB_BITS)
+    saved_argv, sys.argv = sys.argv, [str(path), *argv]
     try:
         runpy.run_path(str(path), run_name="__main__")
     finally:
+        sys.argv = saved_argv
         G.glPopAttrib()
         for k, v in saved.items():
             sys.modules[k] = v

@@ -30,11 +30,12 @@ def lightlab_view(draw):
     return keep
 
 
-@pytest.mark.parametrize("program, n_draws", [("light.py", 2), ("teapots.py", 24),
-                                              ("movelight.py", 2)])
-def test_program_state_at_every_draw_call_matches_mesa(mesa, program, n_draws):
-    ours = run_program(PROGRAMS / program)
-    theirs = run_on_mesa(mesa, PROGRAMS / program, ours.machine.window_size)
+@pytest.mark.parametrize("program, n_draws, argv", [
+    ("light.py", 2, ()), ("teapots.py", 24, ()), ("movelight.py", 2, ()),
+    ("ctypes_lights.py", 2, ()), ("ctypes_lights.py", 2, ("shiny",))])
+def test_program_state_at_every_draw_call_matches_mesa(mesa, program, n_draws, argv):
+    ours = run_program(PROGRAMS / program, argv=argv)
+    theirs = run_on_mesa(mesa, PROGRAMS / program, ours.machine.window_size, argv)
     assert len(ours.draws) == len(theirs) == n_draws
     for k, (d, (name, state)) in enumerate(zip(ours.draws, theirs)):
         assert name == (d.name if d.kind != "immediate" else "immediate"), k
