@@ -4,9 +4,10 @@
   (scale 0.5 * size, lifted by -1.5 before the y-up turn), so the spout tip is at
   x = 1.717 * size. GLUT's teapot patches are wound clockwise (programs call
   glFrontFace(GL_CW) around it): `outward_winding` is "cw" for it, "ccw" for the rest.
-- glutSolidSphere / gluSphere(radius), glutSolidTorus(inner, outer) (axis z, as GLUT),
-  glutSolidCube(size); the lab's own tessellation (not GLUT's slices and stacks).
-- Other solids (cone, cylinder, the platonic solids, disks) have no mesh here: None.
+- glutSolidCube(size) here; every other GLUT solid (sphere, cone, cylinder, torus, the
+  platonic solids) and GLU quadric (gluSphere, gluCylinder, gluDisk, gluPartialDisk) from
+  lightlab.geometry.glut_solids, with GLUT's / GLU's axes, sizes, slices and stacks.
+  glutWire* forms are drawn as their solids.
 - `primitive_mesh(mode, ...)`: GL_TRIANGLES / _STRIP / _FAN, GL_QUADS / _QUAD_STRIP and
   GL_POLYGON split into triangles whose LAST vertex is GL's provoking vertex for flat
   shading (section 2.13.7: the last vertex of a triangle or quad, vertex 2i+3 of a quad
@@ -17,7 +18,6 @@ from __future__ import annotations
 import numpy as np
 
 from .mesh import Mesh
-from .shapes import sphere, torus
 from .teapot_mesh import _CENTRE, _SCALE, _Z_TO_Y, teapot
 
 
@@ -47,24 +47,40 @@ def _cube(size):
 
 
 def glut_mesh(name: str, args: dict):
-    """(Mesh in the program's object space, outward winding "ccw"/"cw") or None."""
-    kind = name.replace("glutSolid", "").replace("glutWire", "").replace("glu", "")
+    """(Mesh in the program's object space, outward winding "ccw"/"cw") or None for a
+    solid with impossible sizes. glutWire* gets its solid's surface."""
+    from . import glut_solids as S
+    try:
+        a = {k: float(v) for k, v in args.items()}
+    except (TypeError, ValueError):
+        return None
+    kind = name.replace("glutSolid", "").replace("glutWire", "")
     if kind == "Teapot":
-        return _teapot(float(args["size"])), "cw"
-    if kind == "Sphere":
-        m = sphere(24)
-        r = float(args["radius"])
-        return Mesh(m.points * r, m.normals, m.triangles, name), "ccw"
-    if kind == "Torus":
-        inner, outer = float(args["inner_radius"]), float(args["outer_radius"])
-        if not 0 < inner < outer:
-            return None
-        m = torus(32, major=outer, minor=inner)
-        turn = np.array([[1.0, 0, 0], [0, 0, -1.0], [0, 1.0, 0]])     # axis y -> z (GLUT's)
-        return Mesh(m.points @ turn.T, m.normals @ turn.T, m.triangles, name), "ccw"
+        return _teapot(a["size"]), "cw"
     if kind == "Cube":
-        return _cube(float(args["size"])), "ccw"
-    return None
+        return _cube(a["size"]), "ccw"
+    make = {
+        "Sphere": lambda: S.sphere(a["radius"], a["slices"], a["stacks"], name),
+        "gluSphere": lambda: S.sphere(a["radius"], a["slices"], a["stacks"], name),
+        "Torus": lambda: S.torus(a["inner_radius"], a["outer_radius"], a["sides"], a["rings"],
+                                 name) if 0 < a["inner_radius"] < a["outer_radius"] else None,
+        "Cone": lambda: S.cone(a["base"], a["height"], a["slices"], a["stacks"], name),
+        "Cylinder": lambda: S.cylinder(a["radius"], a["height"], a["slices"], a["stacks"], name),
+        "gluCylinder": lambda: S.cylinder(a["base"], a["height"], a["slices"], a["stacks"], name,
+                                          top=a["top"], caps=False),
+        "gluDisk": lambda: S.disk(a["inner"], a["outer"], a["slices"], a["loops"], name),
+        "gluPartialDisk": lambda: S.partial_disk(a["inner"], a["outer"], a["slices"],
+                                                 a["loops"], a["start"], a["sweep"], name),
+        "Tetrahedron": lambda: S.tetrahedron(name), "Octahedron": lambda: S.octahedron(name),
+        "Icosahedron": lambda: S.icosahedron(name), "Dodecahedron": lambda: S.dodecahedron(name),
+        "RhombicDodecahedron": lambda: S.rhombic_dodecahedron(name),
+    }.get(kind)
+    if make is None:
+        return None
+    if any(not np.isfinite(v) for v in a.values()):
+        return None
+    mesh = make()
+    return None if mesh is None or mesh.n_triangles == 0 else (mesh, "ccw")
 
 
 def primitive_mesh(mode: str, vertices, normals):
