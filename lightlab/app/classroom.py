@@ -147,8 +147,8 @@ def session_command(args) -> list:
         cmd += ["--mesh", args.mesh]
     if args.resolution is not None:
         cmd += ["--resolution", str(args.resolution)]
-    if args.client_render:
-        cmd.append("--client-render")
+    if getattr(args, "server_render", False):
+        cmd.append("--server-render")
     return cmd
 
 
@@ -177,6 +177,8 @@ def client_files():
     gen = StaticContentGenerator()
     gen.client_type = "vue3"
     gen.enable_modules(*CLIENT_MODULES)
+    from lightlab.app import browser_ui                  # lightlab-view.js (browser-drawn view)
+    gen.enable_module(browser_ui.module())
     return Path(gen.www), dict(gen.serve)
 
 

@@ -45,8 +45,12 @@ class Equation:
         self._snap = {}
         self._frozen_mesh = None
         self._drawer_open = False         # the equation drawer starts closed (eq_drawer)
-        from lightlab.app.probe_view import ProbeArrows
-        self.arrows = ProbeArrows(lab.view)
+        if lab.server_render:
+            from lightlab.app.probe_view import ProbeArrows
+            self.arrows = ProbeArrows(lab.view)
+        else:                             # the browser draws them (browser_ui.py)
+            from lightlab.app.browser_view import BrowserArrows
+            self.arrows = BrowserArrows(self.state)
         self.state.update({
             "eq_drawer": False, "eq_panels": [0, 1], "term": "", "term_items": [],
             "term_legend": {"kind": "", "note": "", "scale": ""}, "probe": None,
@@ -57,8 +61,11 @@ class Equation:
             "ab_src": "", "ab_stats": "", "ab_rev": 0})
         self._bind()
         lab.listeners.append(lambda *_: self.later())
-        lab.view.renderer.AddObserver("StartEvent", self._before_render)
-        self._watch_clicks()
+        if lab.server_render:
+            lab.view.renderer.AddObserver("StartEvent", self._before_render)
+            self._watch_clicks()
+        else:
+            lab.camera_listeners.append(self._before_render)
         self.update_fast()
 
     # ---- scheduling -----------------------------------------------------------------
@@ -84,7 +91,8 @@ class Equation:
         self._call_later("slow", SLOW_S, self.update_slow)
 
     def _resize(self):
-        self.server.js_call(ref="view", method="resize")
+        if self.lab.server_render:       # the browser-drawn view watches its own size
+            self.server.js_call(ref="view", method="resize")
 
     def _push_image(self, again=True):
         """Send a new picture; once more a moment later, since trame-vtk's encoder may first
@@ -174,6 +182,24 @@ class Equation:
         if hit is None:
             return
         self.set_probe(*hit)
+
+    def browser_click(self, x, y, width, height, camera, view_angle):
+        """A click in the browser-drawn view at window point (x, y) of a width x height
+        view (from the bottom left), seen with `camera` and vertical `view_angle`."""
+        from lightlab.app.serve import finite_vector
+        nums = finite_vector([x, y, width, height, view_angle], 5)
+        if nums is None or not (nums[2] >= 1 and nums[3] >= 1 and 1 <= nums[4] <= 179):
+            self.lab._emit({}, "Probe click: the position, view size and view angle must be "
+                               f"finite numbers (got {str([x, y, width, height, view_angle])[:120]}); "
+                               "nothing changed", "error")
+            return
+        cam = self.server.browser_camera(camera)
+        if cam is None:
+            return
+        self.lab.browser_camera(cam)
+        hit = self.lab.view.pick(*nums[:4], self.lab.view.camera(), nums[4])
+        if hit is not None:
+            self.set_probe(*hit)
 
     def set_probe(self, index, tri=None):
         self.index, self.tri = index, tri
@@ -339,6 +365,8 @@ class Equation:
 
         ctrl.trigger("probe_vertex")(lambda text=None, *_: self.probe_text(text))
         ctrl.trigger("probe_clear")(lambda *_: self.set_probe(None))
+        ctrl.trigger("view_click")(lambda x=None, y=None, w=None, h=None, cam=None, angle=None, *_:
+                                   self.browser_click(x, y, w, h, cam, angle))
         ctrl.trigger("apply_code")(lambda text=None, *_: self.apply_code(text))
         ctrl.trigger("ab_freeze")(lambda *_: self.freeze())
         ctrl.trigger("ab_clear")(lambda *_: self.clear_ab())

@@ -22,20 +22,31 @@ log = logging.getLogger("lightlab.app")
 
 
 class Lab:
-    def __init__(self, scene: AppScene | None = None, size=(900, 700), gizmos=True):
-        from lightlab.app.view import LabView
+    def __init__(self, scene: AppScene | None = None, size=(900, 700), gizmos=True,
+                 server_render=True):
+        """`server_render`: a VTK render window (LabView); else the browser draws
+        (browser_view.BrowserView: no VTK, the camera comes from the browser)."""
         self.scene = scene or AppScene.default()
         self.mesh = self._load_mesh(self.scene)
-        self.view = LabView(self.mesh, size=size, gizmos=gizmos, on_gizmo=self.on_gizmo)
+        self.server_render = bool(server_render)
+        if self.server_render:
+            from lightlab.app.view import LabView
+            self.view = LabView(self.mesh, size=size, gizmos=gizmos, on_gizmo=self.on_gizmo)
+        else:
+            from lightlab.app.browser_view import BrowserView
+            self.view = BrowserView(self.mesh, size=size, gizmos=gizmos)
         self.view.set_camera(self.scene.camera)
         self.listeners = []            # fn(values: dict, message: str, kind: str)
+        self.camera_listeners = []     # fn(): the camera moved (browser-drawn view)
+        self.camera_rev = 0            # +1 whenever the server (not the browser) sets the camera
         self.on_dirty = None           # if set: called instead of recomputing at once (coalescing)
         self.dirty = False
         self._last_view = None
         self.timing = {}
         self.refresh()
-        # Camera motion (interactor, widgets, resets): recompute just before each render.
-        self.view.renderer.AddObserver("StartEvent", self._before_render)
+        if self.server_render:
+            # Camera motion (interactor, widgets, resets): recompute just before each render.
+            self.view.renderer.AddObserver("StartEvent", self._before_render)
 
     # ---- internals ----------------------------------------------------------------------
     @staticmethod
@@ -142,6 +153,7 @@ class Lab:
             self.mesh = self._load_mesh(new)
             self.view.set_mesh(self.mesh)
         self.view.set_camera(new.camera)
+        self.camera_rev += 1
         self.changed()
         self._emit(ui_values(self.scene), message, "info" if message else "")
         return Outcome(self.scene, True, message)
@@ -222,8 +234,27 @@ class Lab:
     def set_camera(self, cam) -> Outcome:
         self.view.set_camera(cam)
         self.scene.camera = self.view.camera()
+        self.camera_rev += 1
         self.changed()
         return Outcome(self.scene, True)
+
+    def browser_camera(self, cam) -> bool:
+        """The browser's camera moved to `cam` (a validated Camera): recompute the colours
+        if they depend on the view, else only the eye-fixed gizmos. True if it moved."""
+        v0 = self.view.view_matrix()
+        self.view.set_camera(cam)
+        self.scene.camera = self.view.camera()
+        v = self.view.view_matrix()
+        if np.array_equal(v, v0):
+            return False
+        if self.scene.depends_on_view():
+            self.changed()
+        else:
+            self.view.update_gizmos(self.scene, v)
+            self._last_view = v
+        for fn in self.camera_listeners:
+            fn()
+        return True
 
     def scene_json(self) -> str:
         self.scene.camera = self.view.camera()

@@ -1,14 +1,17 @@
 """`lightlab serve` (and plain `lightlab`): the interactive lab in the browser.
 
-trame + pyvista, server-side rendering by default (offscreen VTK through EGL, no
-display needed); `--client-render` renders with vtk.js in the browser instead.
-Binds 127.0.0.1 unless told otherwise. Handlers are thin: they hand the browser's
+The browser draws the view (vtk.js: lightlab/app/browser_view.py): the server sends
+the mesh once and per change only the uint8 colours that changed, and needs no
+render window. `--server-render` renders on the server instead (offscreen VTK through
+EGL), for a browser without WebGL. Binds 127.0.0.1 unless told otherwise. Handlers are thin: they hand the browser's
 values to lab.Lab, which validates them and keeps the last good scene.
 """
 from __future__ import annotations
 
+import argparse
 import asyncio
 import ipaddress
+import math
 import logging
 import os
 import sys
@@ -19,6 +22,7 @@ STALE_RETRY_S = 0.01      # re-ask for a frame still being encoded after this (t
 SETTLE_S = 0.15           # push the final frame again this long after the last change
 STALE_POLL_S = 0.01       # ask for a frame still being encoded this often ...
 STALE_POLL_FOR_S = 5.0    # ... for at most this long after the last change
+MIN_UPDATE_S = 0.015      # browser-drawn: at most one recompute + push per this (the last kept)
 
 
 def add_arguments(p):
@@ -30,8 +34,10 @@ def add_arguments(p):
     p.add_argument("--state", metavar="FILE", help="start from this scene/state JSON")
     p.add_argument("--mesh", metavar="NAME", help="start on this built-in mesh")
     p.add_argument("--resolution", type=int, metavar="N", help="built-in mesh resolution")
-    p.add_argument("--client-render", action="store_true",
-                   help="render in the browser with vtk.js (default: server-side images)")
+    p.add_argument("--server-render", action="store_true",
+                   help="render on the server and send images (for a browser without WebGL; "
+                        "default: the browser draws, the server computes the colours)")
+    p.add_argument("--client-render", action="store_true", help=argparse.SUPPRESS)  # the default
     from lightlab.app import classroom, files          # issue #8: allowed folders, classroom
     files.add_arguments(p)
     classroom.add_arguments(p)
@@ -90,7 +96,7 @@ def run(args) -> int:
     if not is_loopback(args.host):
         print(f"lightlab serve: warning: binding to {args.host}, not a loopback address: anyone who "
               "can reach it can use the lab (there is no authentication)", file=sys.stderr)
-    server = make_server(scene, client_render=args.client_render)
+    server = make_server(scene, server_render=getattr(args, "server_render", False))
     open_it = not args.no_browser and has_display()
 
     def ready(**_):
@@ -118,8 +124,9 @@ def _url_host(host):
     return f"[{host}]" if ":" in host else host
 
 
-def make_server(scene, client_render=False, name="lightlab"):
-    """The trame server with the lab on it (not started)."""
+def make_server(scene, server_render=False, name="lightlab"):
+    """The trame server with the lab on it (not started): the browser draws the view,
+    or with `server_render` the server renders images (VtkRemoteView)."""
     from trame.app import get_server
 
     from lightlab.app import ui
@@ -129,11 +136,12 @@ def make_server(scene, client_render=False, name="lightlab"):
 
     server = get_server(name, client_type="vue3")
     state, ctrl = server.state, server.controller
-    lab = Lab(scene, gizmos=not client_render)
+    lab = Lab(scene, gizmos=True, server_render=server_render)
     lab.on_dirty = lambda: schedule()
     server.lab = lab
     keys = set(CONTROLS)
-    pending = {"render": False}
+    pending = {"render": False, "last": -math.inf}
+    sent = {"mesh": None, "front": None, "back": None, "camera": None}
 
     def status():
         t = lab.timing
@@ -150,18 +158,51 @@ def make_server(scene, client_render=False, name="lightlab"):
             state.mesh_info = f"{lab.mesh.n_vertices:,} vertices, {lab.mesh.n_triangles:,} triangles"
         schedule()
 
+    def push_view():
+        """Browser-drawn: the mesh if new, the colour arrays that changed, the rest."""
+        v = lab.view
+        if sent["mesh"] != v.mesh_rev:
+            state.lab_mesh = v.mesh_payload()
+            sent["mesh"], sent["front"], sent["back"] = v.mesh_rev, None, None
+        changed = False
+        f = v.front.tobytes()
+        if f != sent["front"]:
+            state.lab_front = sent["front"] = f
+            changed = True
+        if v.two_side:                            # the back colours are drawn only then
+            b = v.back.tobytes()
+            if b != sent["back"]:
+                state.lab_back = sent["back"] = b
+                changed = True
+        if changed:
+            state.lab_colors_rev = (state.lab_colors_rev or 0) + 1
+        state.lab_two_side = v.two_side
+        state.lab_scale = list(v.scale)
+        state.lab_gizmos = v.gizmos
+        if sent["camera"] != lab.camera_rev:
+            sent["camera"] = lab.camera_rev
+            state.lab_camera = {**lab.scene.camera.to_dict(), "rev": lab.camera_rev}
+
     def render_now():
         pending["render"] = False
         try:
             lab.flush()
             state.view_status = status()
             state.plan_text = "\n".join(lab.plan_lines())
-            state.flush()
-            ctrl.view_update()
-            _settle_later()
-            _poll_stale_later()
+            if server_render:
+                state.flush()
+                ctrl.view_update()
+                _settle_later()
+                _poll_stale_later()
+            else:
+                push_view()
+                state.flush()
         except Exception:
             log.exception("render failed")
+        try:
+            pending["last"] = asyncio.get_running_loop().time()
+        except RuntimeError:
+            pass
 
     def _settle_later():
         # trame-vtk's encoder may first answer with the previous frame ("stale") and only
@@ -212,10 +253,17 @@ def make_server(scene, client_render=False, name="lightlab"):
             return
         pending["render"] = True
         try:
-            asyncio.get_running_loop().call_soon(render_now)
+            loop = asyncio.get_running_loop()
+            wait = 0.0 if server_render else pending["last"] + MIN_UPDATE_S - loop.time()
+            if wait > 0:                        # a flood: one update per MIN_UPDATE_S
+                loop.call_later(wait, render_now)
+            else:
+                loop.call_soon(render_now)
         except RuntimeError:                    # no loop yet (building the page)
             pending["render"] = False
             lab.flush()
+            if not server_render:
+                push_view()
 
     lab.listeners.append(push)
     stale_images = StaleImages(server)
@@ -283,17 +331,38 @@ def make_server(scene, client_render=False, name="lightlab"):
     def _scene_json(*_):
         return lab.scene_json()
 
-    @ctrl.set("client_camera")
-    def _client_camera(position=None, focal=None, up=None, angle=None, *_):
-        from lightlab.app.scene_model import Camera as Cam
-        from lightlab.state import StateError
-        try:
-            cam = Cam.from_dict({"position": position, "focal_point": focal, "view_up": up,
-                                 "view_angle": angle})
-        except StateError as e:
-            push({}, f"Camera from the browser: {e}", "error")
+    @ctrl.trigger("view_camera")
+    def _view_camera(camera=None, *_):
+        cam = browser_camera(camera)
+        if cam is not None and lab.browser_camera(cam):
+            schedule()
+
+    @ctrl.trigger("gizmo_moved")
+    def _gizmo_moved(i=None, where=None, *_):
+        if not (isinstance(i, int) and not isinstance(i, bool) and 0 <= i < len(lab.scene.state.lights)):
+            push({}, f"Light gizmo: {i!r} is not a light number; nothing changed", "error")
             return
-        lab.set_camera(cam)
+        c = finite_vector(where, 3)
+        if c is None:
+            push({}, f"Light {i} gizmo: the position {str(where)[:80]} is not 3 finite numbers; "
+                 "nothing changed", "error")
+            return
+        lab.on_gizmo(i, c)
+
+    def browser_camera(camera):
+        """A Camera from a browser's camera message, or None (refused with a message)."""
+        from lightlab.state import StateError
+        from lightlab.app.scene_model import Camera as Cam
+        try:
+            if not isinstance(camera, dict) or set(camera) - CAMERA_KEYS:
+                raise StateError("camera", str(camera)[:120], "must be an object with "
+                                 + ", ".join(sorted(CAMERA_KEYS)))
+            return Cam.from_dict(camera)
+        except StateError as e:
+            push({}, f"Camera from the browser: {e}; nothing changed", "error")
+            return None
+
+    server.browser_camera = browser_camera
 
     @ctrl.add("on_server_bind")
     def _bind(wslink_server):
@@ -312,6 +381,8 @@ def make_server(scene, client_render=False, name="lightlab"):
     @ctrl.add("on_client_connected")
     def _fresh_image(**_):
         # A new page reports its view size after connecting: push a picture at that size.
+        if not server_render:
+            return
         try:
             loop = asyncio.get_running_loop()
         except RuntimeError:
@@ -328,12 +399,32 @@ def make_server(scene, client_render=False, name="lightlab"):
             if hasattr(proto, "delta_stale_time_before_render"):
                 proto.delta_stale_time_before_render = STALE_RETRY_S
 
-    ui.build(server, lab, client_render=client_render)
+    if not server_render:
+        state.update({"lab_mesh": None, "lab_front": None, "lab_back": None, "lab_colors_rev": 0,
+                      "lab_two_side": False, "lab_scale": [1.0, 1.0, 1.0], "lab_gizmos": [],
+                      "lab_camera": None, "lab_arrows": None})
+        push_view()
+        from lightlab.app import browser_ui
+        server.enable_module(browser_ui.module())
+    ui.build(server, lab, server_render=server_render)
     from lightlab.app.equation import attach      # issue #6: term views, probe, plots, code, A/B
     attach(server, lab)
     from lightlab.app import lesson_panel         # issue #7: the lesson panel
     lesson_panel.attach(server, lab)
     return server
+
+
+CAMERA_KEYS = frozenset({"position", "focal_point", "view_up", "view_angle"})
+
+
+def finite_vector(v, n):
+    """`v` as a float64 array of `n` finite numbers, or None."""
+    import numpy as np
+    if not isinstance(v, (list, tuple)) or len(v) != n or not all(
+            isinstance(x, (int, float)) and not isinstance(x, bool) for x in v):
+        return None
+    a = np.asarray(v, dtype=np.float64)
+    return a if np.all(np.isfinite(a)) else None
 
 
 class StaleImages:

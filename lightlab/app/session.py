@@ -67,7 +67,8 @@ def add_arguments(p):
     p.add_argument("--state", metavar="FILE")
     p.add_argument("--mesh", metavar="NAME")
     p.add_argument("--resolution", type=int, metavar="N")
-    p.add_argument("--client-render", action="store_true")
+    p.add_argument("--server-render", action="store_true")
+    p.add_argument("--client-render", action="store_true", help=argparse.SUPPRESS)  # the default
     from lightlab.app import files
     files.add_arguments(p)
 
@@ -107,7 +108,10 @@ def attach(server, secret: str, idle_timeout: float):
             touch()
 
     lab.listeners.append(lambda *a: touch())
-    lab.view.renderer.AddObserver("StartEvent", camera_moved)
+    if lab.server_render:
+        lab.view.renderer.AddObserver("StartEvent", camera_moved)
+    else:
+        lab.camera_listeners.append(camera_moved)
 
     async def end(reason):
         if clock["ended"]:
@@ -207,7 +211,7 @@ def run(args) -> int:
     except ValueError as e:
         print(f"lightlab session: {e}", file=sys.stderr, flush=True)
         return 2
-    server = serve.make_server(scene, client_render=args.client_render)
+    server = serve.make_server(scene, server_render=args.server_render)
     attach(server, args.secret, args.idle_timeout)
     argv, sys.argv = sys.argv, [sys.argv[0], "--authKey", args.secret, "--no-http"]
     try:

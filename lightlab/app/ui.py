@@ -70,7 +70,7 @@ def color(group, label=None):
         number(k, ch)
 
 
-def build(server, lab, client_render=False):
+def build(server, lab, server_render=False):
     """Lay out the page on `server` for the Lab `lab`; returns the view widget."""
     from trame.widgets import vtk as vtk_widgets
 
@@ -98,22 +98,18 @@ def build(server, lab, client_render=False):
             equation_ui.drawer()               # issue #6: the equation views (right)
         with layout.content:
             with html.Div(id="lightlab-view", style="position: relative; width: 100%; height: 100%;"):
-                if client_render:
-                    view = vtk_widgets.VtkLocalView(
-                        lab.view.plotter.ren_win, ref="view", interactor_events=("events", ["EndAnimation"]),
-                        EndAnimation=(ctrl.client_camera,
-                                      "[$event.pokedRenderer.getActiveCamera().getPosition(),"
-                                      " $event.pokedRenderer.getActiveCamera().getFocalPoint(),"
-                                      " $event.pokedRenderer.getActiveCamera().getViewUp(),"
-                                      " $event.pokedRenderer.getActiveCamera().getViewAngle()]"))
-                else:
+                if server_render:
                     view = vtk_widgets.VtkRemoteView(lab.view.plotter.ren_win, ref="view",
                                                      interactive_ratio=1, interactive_quality=85,
                                                      still_quality=100)
+                else:
+                    from lightlab.app import browser_ui
+                    view = browser_ui.view(server)
                 html.Div("{{ view_status }}", id="lightlab-status",
                          style="position: absolute; left: 8px; bottom: 6px; color: #ccc;"
                                " font: 12px monospace; pointer-events: none;")
-    ctrl.view_update = view.update
+    # the browser-drawn view gets its arrays pushed with the state: nothing to ask for
+    ctrl.view_update = view.update if server_render else (lambda *_: None)
     return view
 
 

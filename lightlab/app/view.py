@@ -58,7 +58,46 @@ def indexes_to_rgb8(indexes, out_u8) -> None:
     out_u8[...] = PALETTE[i]
 
 
-class LabView:
+class Shading:
+    """The colours of a mesh for a scene and view matrix, written as uint8 RGB arrays:
+    what LabView (VTK) and BrowserView (browser-drawn) share. Needs self.mesh and
+    self.colorize; set_mesh must call self._reset_shading()."""
+
+    def _reset_shading(self):
+        self._float = np.empty((self.mesh.n_vertices, 3), dtype=np.float32)
+        self._eye_key = None
+        self._eye = None
+
+    def shade_into(self, scene: AppScene, v, front, back):
+        """Shade with view matrix `v` into `front` (and `back` with TWO_SIDE on).
+        Returns (timings in ms, the ShadeResult, whether two-sided colours are shown)."""
+        t0 = time.perf_counter()
+        key = (v.tobytes(), tuple(scene.scale))
+        if key != self._eye_key:
+            self._eye = scene.eye_geometry(self.mesh.points, self.mesh.normals, v, dtype=np.float32)
+            self._eye_key = key
+        t1 = time.perf_counter()
+        state = scene.eye_state(v)
+        colorize = self.colorize           # a term view (lightlab.app.terms.colorizer) or None
+        res = lightlab.shade(state, self._eye[0], self._eye[1], dtype=np.float32,
+                             terms=colorize is not None and state.lighting)
+        t2 = time.perf_counter()
+        two = bool(state.model.two_side and state.lighting)
+        write = indexes_to_rgb8 if state.index_mode else (lambda c, out: to_rgb8(c, self._float, out))
+        shown = colorize(res, state) if colorize is not None else None
+        if shown is not None:              # (front, back) RGB floats in [0, 1]
+            write = lambda c, out: to_rgb8(c, self._float, out)   # noqa: E731
+        fc, bc = shown if shown is not None else (res.front, res.back)
+        write(fc, front)
+        if two:
+            write(bc, back)
+        t3 = time.perf_counter()
+        self.plan = res.plan
+        return ({"geometry_ms": 1e3 * (t1 - t0), "shade_ms": 1e3 * (t2 - t1),
+                 "write_ms": 1e3 * (t3 - t2), "n_vertices": self.mesh.n_vertices}, res, two)
+
+
+class LabView(Shading):
     """The plotter, the two mesh actors and the light gizmos."""
 
     def __init__(self, mesh, size=(900, 700), gizmos=False, on_gizmo=None):
@@ -72,8 +111,6 @@ class LabView:
         self.renderer = self.plotter.renderer
         self._actors = None
         self._polys = None
-        self._eye_key = None
-        self._eye = None
         self.last_timing = {}
         self._gizmos = []
         self._on_gizmo = on_gizmo
@@ -99,8 +136,7 @@ class LabView:
         back.point_data.active_scalars_name = "back_rgb"
         self.mesh = mesh
         self._polys = (front, back)
-        self._float = np.empty((n, 3), dtype=np.float32)
-        self._eye_key = None
+        self._reset_shading()
         if self._actors is None:
             a = self.plotter.add_mesh(front, scalars="front_rgb", rgb=True, lighting=False,
                                       reset_camera=False, name="front", show_scalar_bar=False)
@@ -138,38 +174,18 @@ class LabView:
     def update(self, scene: AppScene, view=None) -> dict:
         """Shade the mesh for `scene` seen with `view` (default: the VTK camera's) and
         write the colours into the actors' scalars in place. Returns timings (ms)."""
-        t0 = time.perf_counter()
         v = self.view_matrix() if view is None else np.asarray(view, dtype=np.float64)
-        key = (v.tobytes(), tuple(scene.scale))
-        if key != self._eye_key:
-            self._eye = scene.eye_geometry(self.mesh.points, self.mesh.normals, v, dtype=np.float32)
-            self._eye_key = key
-        t1 = time.perf_counter()
-        state = scene.eye_state(v)
-        colorize = self.colorize           # a term view (lightlab.app.terms.colorizer) or None
-        res = lightlab.shade(state, self._eye[0], self._eye[1], dtype=np.float32,
-                             terms=colorize is not None and state.lighting)
-        t2 = time.perf_counter()
-        two = bool(state.model.two_side and state.lighting)
         front, back = self._polys[0].point_data["front_rgb"], self._polys[1].point_data["back_rgb"]
-        write = indexes_to_rgb8 if state.index_mode else (lambda c, out: to_rgb8(c, self._float, out))
-        shown = colorize(res, state) if colorize is not None else None
-        if shown is not None:              # (front, back) RGB floats in [0, 1]
-            write = lambda c, out: to_rgb8(c, self._float, out)   # noqa: E731
-        fc, bc = shown if shown is not None else (res.front, res.back)
-        write(fc, front)
-        if two:
-            write(bc, back)
+        timing, res, two = self.shade_into(scene, v, front, back)
+        t2 = time.perf_counter()
         a, b = self._actors
         a.GetProperty().SetBackfaceCulling(two)
         b.SetVisibility(two)
         for actor in self._actors:
             actor.SetScale(*map(float, scene.scale))
         self.update_gizmos(scene, v)
-        t3 = time.perf_counter()
-        self.last_timing = {"geometry_ms": 1e3 * (t1 - t0), "shade_ms": 1e3 * (t2 - t1),
-                            "write_ms": 1e3 * (t3 - t2), "n_vertices": self.mesh.n_vertices}
-        self.plan = res.plan
+        timing["write_ms"] += 1e3 * (time.perf_counter() - t2)
+        self.last_timing = timing
         return self.last_timing
 
     def colors(self):

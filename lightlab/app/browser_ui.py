@@ -1,0 +1,86 @@
+"""The browser-drawn view in the page: vue-vtk-js components bound to trame state.
+
+State (written by serve.py from browser_view.BrowserView): `lab_mesh` (points, triangles;
+once per mesh), `lab_front` / `lab_back` (uint8 RGB per vertex), `lab_two_side`,
+`lab_scale`, `lab_gizmos` (light spheres), `lab_arrows` (the probe's arrows),
+`lab_camera` (the camera the server set). lightlab-view.js does the camera, the clicks
+and the gizmo drags. Everything the page loads comes from lightlab itself (offline).
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+from trame.widgets import html, vtk as vtk_widgets
+
+from lightlab.app.view import BACKGROUND, GIZMO_RADIUS
+from lightlab.state import MAX_LIGHTS
+
+STATIC = Path(__file__).parent / "static"
+SCRIPT = "__lightlab/lightlab-view.js"
+# VTK's trackball camera: left rotates, shift+left pans, ctrl+left rolls,
+# ctrl+shift+left and the right button zoom, the middle button pans, the wheel zooms.
+INTERACTION = [{"button": 1, "action": "Rotate"}, {"button": 2, "action": "Pan"},
+               {"button": 3, "action": "Zoom", "scrollEnabled": True},
+               {"button": 1, "action": "Pan", "shift": True},
+               {"button": 1, "action": "Roll", "control": True},
+               {"button": 1, "action": "Zoom", "control": True, "shift": True},
+               {"button": 1, "action": "Pan", "alt": True}]
+UNLIT = "lighting: false, interpolation: 1, ambient: 0, diffuse: 1"
+NO_WEBGL = ("This browser cannot draw WebGL, which the lab's view needs. Ask for the lab "
+            "with server-side pictures: lightlab serve --server-render.")
+
+
+def module() -> dict:
+    """The trame module serving lightlab-view.js (also used by the classroom launcher)."""
+    return {"serve": {"__lightlab": str(STATIC)}, "scripts": [SCRIPT]}
+
+
+def _mesh(face):
+    """One of the two representations of the mesh (same points, own colours)."""
+    culling = "backfaceCulling: lab_two_side" if face == "front" else "frontfaceCulling: true"
+    visible = "true" if face == "front" else "lab_two_side"
+    with vtk_widgets.VtkGeometryRepresentation(
+            id=f"mesh-{face}", v_if="lab_mesh",
+            actor=(f"{{scale: lab_scale, visibility: {visible}, pickable: false}}",),
+            mapper=("{scalarVisibility: true, colorMode: 0}",),
+            property=(f"{{{UNLIT}, {culling}}}",)):
+        with vtk_widgets.VtkPolyData(f"lab_{face}_poly",
+                                     points=("utils.lightlab.f32(lab_mesh.points)",),
+                                     polys=("utils.lightlab.u32(lab_mesh.polys)",)):
+            with vtk_widgets.VtkPointData():
+                vtk_widgets.VtkDataArray(registration="setScalars", name=f"{face}_rgb",
+                                         type="Uint8Array", number_of_components=("3",),
+                                         values=(f"utils.lightlab.u8(lab_{face})",))
+
+
+def view(server):
+    """The VtkView with the mesh, the light spheres and the probe's arrows."""
+    server.state.lab_gizmo_radius = GIZMO_RADIUS
+    html.Div(NO_WEBGL, v_if="utils.lightlab && !utils.lightlab.webgl", id="lightlab-no-webgl",
+             style="position: absolute; inset: 0; padding: 32px; color: #eee; z-index: 2;"
+                   " font: 16px/1.5 sans-serif;")
+    with vtk_widgets.VtkView(ref="view", background=("lab_background", list(BACKGROUND)),
+                             interactor_settings=("lab_interaction", INTERACTION),
+                             interactor_events=("lab_events", [])) as v:
+        _mesh("front")
+        _mesh("back")
+        for i in range(MAX_LIGHTS):
+            g = f"lab_gizmos[{i}]"
+            with vtk_widgets.VtkGeometryRepresentation(
+                    id=f"gizmo-{i}", v_if=f"lab_gizmos && {g}",
+                    actor=(f"{{position: {g}.c, pickable: false}}",),
+                    property=(f"{{color: {g}.rgb, ambient: 0.6, diffuse: 0.4}}",)):
+                vtk_widgets.VtkAlgorithm(vtk_class="vtkSphereSource",
+                                         state=("{radius: lab_gizmo_radius, thetaResolution: 16,"
+                                                " phiResolution: 8}",))
+        with vtk_widgets.VtkGeometryRepresentation(id="probe-arrows", v_if="lab_arrows",
+                                                   actor=("{pickable: false}",),
+                                                   property=(f"{{{UNLIT}}}",)):
+            with vtk_widgets.VtkPolyData("lab_arrows_poly",
+                                         points=("utils.lightlab.f32(lab_arrows.points)",),
+                                         polys=("utils.lightlab.u32(lab_arrows.polys)",)):
+                with vtk_widgets.VtkPointData():
+                    vtk_widgets.VtkDataArray(registration="setScalars", name="arrow_rgb",
+                                             type="Uint8Array", number_of_components=("3",),
+                                             values=("utils.lightlab.u8(lab_arrows.colors)",))
+    return v
