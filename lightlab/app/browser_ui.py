@@ -1,7 +1,9 @@
 """The browser-drawn view in the page: vue-vtk-js components bound to trame state.
 
-State (written by serve.py from browser_view.BrowserView): `lab_mesh` (points, triangles;
-once per mesh), `lab_front` / `lab_back` (uint8 RGB per vertex), `lab_two_side`,
+State (written by serve.py from browser_view.BrowserView): `lab_mesh` (points, triangles
+and the colours then; once per mesh), `lab_front` / `lab_back` (uint8 RGB per vertex:
+applied by lightlab-view.js straight to the vtk.js arrays, not through the template, so a
+colour change re-renders nothing of the page), `lab_two_side`,
 `lab_scale`, `lab_gizmos` (light spheres), `lab_arrows` (the probe's arrows),
 `lab_camera` (the camera the server set). lightlab-view.js does the camera, the clicks
 and the gizmo drags. Everything the page loads comes from lightlab itself (offline).
@@ -50,7 +52,7 @@ def _mesh(face):
             with vtk_widgets.VtkPointData():
                 vtk_widgets.VtkDataArray(registration="setScalars", name=f"{face}_rgb",
                                          type="Uint8Array", number_of_components=("3",),
-                                         values=(f"utils.lightlab.u8(lab_{face})",))
+                                         values=(f"utils.lightlab.u8(lab_mesh.{face})",))
 
 
 def view(server):

@@ -21,6 +21,7 @@ from lightlab.app.validate import Outcome
 log = logging.getLogger("lightlab.app")
 FAST_S = 0.05            # probe, plots, code: this long after the last change
 SLOW_S = 0.3             # small multiples, A/B: offscreen renders
+CAMERA_QUIET_S = 0.3     # browser-drawn: after the camera stopped this long
 RESIZE_S = (0.35, 1.0)   # after the drawer opens or closes (its transition), re-measure the view
 PUSH_AGAIN_S = 0.25      # re-push a changed view after this (stale first frames)
 CLICK_PX = 3             # a press and release this close is a click, not a drag
@@ -114,7 +115,11 @@ class Equation:
                 return
             self._view_key = key
             self._arrows(v)
-            self.later()
+            if self.lab.server_render:
+                self.later()
+            else:                          # the page re-renders for these: once it stops
+                self._call_later("fast", CAMERA_QUIET_S, self.update_fast)
+                self._call_later("slow", CAMERA_QUIET_S + SLOW_S, self.update_slow)
         except Exception:
             log.exception("probe arrows failed")
 

@@ -22,6 +22,7 @@ STALE_RETRY_S = 0.01      # re-ask for a frame still being encoded after this (t
 SETTLE_S = 0.15           # push the final frame again this long after the last change
 STALE_POLL_S = 0.01       # ask for a frame still being encoded this often ...
 STALE_POLL_FOR_S = 5.0    # ... for at most this long after the last change
+STATUS_S = 0.5           # browser-drawn: the status line at most this often
 MIN_UPDATE_S = 0.015      # browser-drawn: at most one recompute + push per this (the last kept)
 
 
@@ -161,8 +162,9 @@ def make_server(scene, server_render=False, name="lightlab"):
     def push_view():
         """Browser-drawn: the mesh if new, the colour arrays that changed, the rest."""
         v = lab.view
-        if sent["mesh"] != v.mesh_rev:
-            state.lab_mesh = v.mesh_payload()
+        if sent["mesh"] != v.mesh_rev:            # with the colours of this moment
+            state.lab_mesh = {**v.mesh_payload(), "front": v.front.tobytes(),
+                              "back": v.back.tobytes()}
             sent["mesh"], sent["front"], sent["back"] = v.mesh_rev, None, None
         changed = False
         f = v.front.tobytes()
@@ -183,11 +185,28 @@ def make_server(scene, server_render=False, name="lightlab"):
             sent["camera"] = lab.camera_rev
             state.lab_camera = {**lab.scene.camera.to_dict(), "rev": lab.camera_rev}
 
+    def status_later():
+        # the status line re-renders the page: at most every STATUS_S, the last one kept
+        if server_render:
+            state.view_status = status()
+            return
+        try:
+            loop = asyncio.get_running_loop()
+        except RuntimeError:
+            state.view_status = status()
+            return
+        if pending.get("status") is None:
+            def _status():
+                pending["status"] = None
+                state.view_status = status()
+                state.flush()
+            pending["status"] = loop.call_later(STATUS_S, _status)
+
     def render_now():
         pending["render"] = False
         try:
             lab.flush()
-            state.view_status = status()
+            status_later()
             state.plan_text = "\n".join(lab.plan_lines())
             if server_render:
                 state.flush()
@@ -373,7 +392,9 @@ def make_server(scene, server_render=False, name="lightlab"):
 
         async def health(_request):
             return web.json_response({"ok": True, "n_vertices": lab.mesh.n_vertices,
-                                      "timing": lab.timing})
+                                      "timing": lab.timing, "colors_rev": state.lab_colors_rev,
+                                      "pending": bool(lab.dirty or pending["render"]),
+                                      "server_render": bool(server_render)})
 
         wslink_server.app.router.add_get("/lightlab/scene.json", scene_json)
         wslink_server.app.router.add_get("/lightlab/health", health)

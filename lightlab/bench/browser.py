@@ -11,6 +11,15 @@ import numpy as np
 CHROMIUM_ARGS = ["--no-sandbox", "--disable-gpu", "--disable-background-networking",
                  "--disable-component-update", "--disable-sync", "--no-first-run"]
 CHANGED_LEVEL = 8            # a pixel "changed" when a channel moved by more than this
+# The lab's view as the page shows it: the browser-drawn canvas, or the server's image
+# (lightlab serve --server-render).
+VIEW = "#lightlab-view canvas, #lightlab-view img"
+VIEW_READY_JS = """() => {
+  const v = window.lightlabView;
+  if (v && v.ready && v.drawn.length) return true;
+  const i = document.querySelector('#lightlab-view img');
+  return !!(i && i.complete && i.naturalWidth > 0);
+}"""
 
 
 def chromium_path():
@@ -33,7 +42,7 @@ def png_array(png: bytes) -> np.ndarray:
     return np.asarray(Image.open(io.BytesIO(png)).convert("RGB")).astype(int)
 
 
-def view_shot(pg, selector="#lightlab-view img") -> np.ndarray:
+def view_shot(pg, selector=VIEW) -> np.ndarray:
     """The element as the page shows it (a Playwright screenshot), as an int array."""
     return png_array(pg.locator(selector).screenshot(animations="disabled"))
 

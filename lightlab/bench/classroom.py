@@ -34,8 +34,7 @@ import numpy as np
 from lightlab.bench.browser import chromium_path, launch
 SLIDERS = (("l0_diffuse_1", 0.2, 0.9), ("l0_diffuse_0", 0.2, 0.9), ("lm_ambient_2", 0.0, 0.6),
            ("front_shininess", 5.0, 100.0), ("l0_pos_0", -2.0, 2.0), ("scale_1", 0.6, 1.8))
-IMAGE_JS = ("() => { const i = document.querySelector('#lightlab-view img');"
-            " return !!(i && i.complete && i.naturalWidth > 0) }")
+from lightlab.bench.browser import VIEW_READY_JS as IMAGE_JS  # noqa: E402
 START_TIMEOUT_S = 300
 HOOK_JS = """() => {
   if (window.__frames) return;

@@ -2,7 +2,38 @@
 is ambiguous when several test folders have one)."""
 
 
+from lightlab.bench.browser import VIEW_READY_JS
+
+
 def wait_for_image(pg, timeout=20000):
-    pg.wait_for_function(
-        "() => { const i = document.querySelector('#lightlab-view img');"
-        " return i && i.complete && i.naturalWidth > 0 }", timeout=timeout)
+    """The view shows its first picture (browser-drawn colours drawn, or a server image)."""
+    pg.wait_for_function(VIEW_READY_JS, timeout=timeout)
+
+
+def health(pg):
+    import json
+    import urllib.request
+    base = pg.evaluate("() => location.origin")
+    with urllib.request.urlopen(base + "/lightlab/health", timeout=10) as r:
+        return json.loads(r.read())
+
+
+def drawn(pg, timeout=60.0):
+    """Wait until the browser-drawn view has drawn the colours the server has now (no
+    recompute pending on the server, its colour revision arrived and two frames passed)."""
+    import time
+    t0 = time.monotonic()
+    while True:
+        h = health(pg)
+        if not h.get("pending"):
+            try:
+                pg.wait_for_function("(r) => { const a = window.lightlabView.drawn;"
+                                     " return a.length > 0 && a[a.length - 1][0] >= r }",
+                                     arg=h["colors_rev"], timeout=5000)
+                if health(pg)["colors_rev"] == h["colors_rev"]:
+                    return h["colors_rev"]
+            except Exception:
+                pass
+        if time.monotonic() - t0 > timeout:
+            raise AssertionError(f"the page never drew the server's colours (last health {h})")
+        time.sleep(0.05)

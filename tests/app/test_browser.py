@@ -29,7 +29,7 @@ def prepare(pg, timeout=15.0):
     pg.evaluate("window.dispatchEvent(new Event('resize'))")   # the server renders at our size
     try:
         pg.wait_for_function("() => { const i = document.querySelector('#lightlab-view img');"
-                             " return i && Math.abs(i.naturalWidth - i.clientWidth) <= 1"
+                             " return !i || Math.abs(i.naturalWidth - i.clientWidth) <= 1"
                              " && Math.abs(i.naturalHeight - i.clientHeight) <= 1 }", timeout=10000)
     except Exception:
         pass                                    # a scaled image is fine once it is stable
@@ -53,7 +53,7 @@ def test_slider_and_two_side_change_the_image(page, served):
     cam0 = served.scene()["app"]["camera"]
     # rotate the camera with the mouse (server-side interaction) to look into the cylinder
     before = shot(pg)
-    box = pg.locator("#lightlab-view img").bounding_box()
+    box = pg.locator("#lightlab-view canvas").bounding_box()
     cx, cy = box["x"] + box["width"] / 2, box["y"] + box["height"] * 0.6
     pg.mouse.move(cx, cy)
     pg.mouse.down()

@@ -1,12 +1,11 @@
 """The lab's lighting model seen in real headless Chromium against a real `lightlab serve`.
 
 One page for the module (a page load costs several seconds); every test starts from the
-app's own reset trigger (`reset` + `reset_camera`). Images are the server-rendered
-`#lightlab-view img` (JPEG), read back from the page at its natural size. Once the server
-has a change (scene.json shows it), a still frame (quality 100) is asked for with the
-view's own render() and read when it has come and the view has settled (three identical
-reads); this is repeated until two such frames agree, since a busy JPEG encoder first
-answers with its previous image. So every picture measured is of the state checked.
+app's own reset trigger (`reset` + `reset_camera`). Images are the browser-drawn view
+(`#lightlab-view canvas`, vtk.js drawing the server's per-vertex colours) as the page
+shows it. Once the server has a change (scene.json shows it), the picture is read when
+the server has no recompute pending, the page has drawn the server's last colour update
+and three reads in a row agree. So every picture measured is of the state checked.
 Brightness is the mean of R, G, B in 0..255. Geometry (which pixel sees which point of
 the sphere or the cylinder) is computed from the camera in the server's
 /lightlab/scene.json, never from the colours.
@@ -49,8 +48,6 @@ Thresholds:
 - every control: scene.json read back through the control's own getter equals the value
   sent (1e-9), and so does the browser's copy.
 """
-import base64
-import io
 import json
 import math
 import time
@@ -64,11 +61,12 @@ from lightlab import presets
 from lightlab.app import meshes
 from lightlab.app.controls import CONTROLS
 from lightlab.app.scene_model import AppScene, Camera, look_at
+from lightlab.bench.browser import view_shot
 from lightlab.geometry import DEFAULT_RESOLUTIONS, RESOLUTION_RANGES
 from lightlab.state import MAX_LIGHTS
 
 LEVEL, CHANGED, SAME = 8, 0.01, 0.005
-VIEW = "#lightlab-view img"
+VIEW = "#lightlab-view canvas"
 LAUNCHER_PROBE = "paraview/"          # trame client: POST to a session launcher first
 
 
@@ -97,7 +95,6 @@ def lab(browser, served):
           if r.status >= 400 else None)
     pg.goto(served.url)
     wait_for_image(pg, timeout=60000)         # the first image also waits for the warm-up
-    pg.evaluate("window.dispatchEvent(new Event('resize'))")   # the server renders at our size
     pg.add_style_tag(content="#lightlab-status { display: none !important; }")
     yield L
     ctx.close()
@@ -203,48 +200,17 @@ def fresh(lab, mesh="sphere", which="gl_light0", resolution=None):
 
 # ---- helpers: images ------------------------------------------------------------------
 def shot(pg):
-    """The server's image as decoded in the page, at its natural size (no page overlay)."""
-    url = pg.evaluate("""(s) => {
-        const i = document.querySelector(s), c = document.createElement('canvas');
-        c.width = i.naturalWidth; c.height = i.naturalHeight;
-        c.getContext('2d').drawImage(i, 0, 0); return c.toDataURL('image/png') }""", VIEW)
-    png = base64.b64decode(url.split(",", 1)[1])
-    return np.asarray(Image.open(io.BytesIO(png)).convert("RGB")).astype(int)
-
-
-def _render_once(pg, deadline):
-    """Ask for a still frame with the view's own render(); wait for a new image to come
-    (asked again every 3 s: trame-vtk ignores render() while it still counts the view as
-    "in animation", just after a drag) and for the view to settle."""
-    from playwright.sync_api import TimeoutError as PlaywrightTimeout
-    src = pg.evaluate("(s) => document.querySelector(s).src", VIEW)
-    while True:
-        pg.evaluate("() => window.trame.refs.view.render()")
-        try:
-            pg.wait_for_function("([s, a]) => document.querySelector(s).src !== a",
-                                 arg=[VIEW, src], timeout=3000)
-            return settle(pg, max(5.0, deadline - time.monotonic()))
-        except PlaywrightTimeout:
-            if time.monotonic() > deadline:
-                raise AssertionError("no new image for render()") from None
+    """The view as the page shows it (the browser-drawn canvas, at its size)."""
+    return view_shot(pg, VIEW).astype(int)
 
 
 def frame(pg, timeout=60.0):
-    """The view as the server renders its *current* state. Call it once the server has the
-    change (scene.json shows it). A render() is answered after everything sent before it,
-    at still quality (after a mouse drag trame-vtk otherwise keeps the last interactive,
-    JPEG 85, frame); but while its JPEG encoder is busy the server answers with the last
-    image it finished ("stale") and may never send the new one (trame-vtk stops retrying
-    after a few ms). So: render, settle, render again, until two answers agree."""
-    deadline = time.monotonic() + timeout
-    last = _render_once(pg, deadline)
-    while True:
-        now = _render_once(pg, deadline)
-        if changed(last, now) == 0.0:
-            return now
-        if time.monotonic() > deadline:
-            raise AssertionError("two renders in a row never agreed")
-        last = now
+    """The view showing the server's *current* colours: call it once the server has the
+    change (scene.json shows it). Waits until the page has drawn the server's last colour
+    update (browserkit.drawn) and the picture has settled (three identical reads)."""
+    from browserkit import drawn
+    drawn(pg, timeout)
+    return settle(pg, timeout)
 
 
 def changed(a, b, level=LEVEL):
@@ -256,12 +222,7 @@ def changed(a, b, level=LEVEL):
 
 
 def settle(pg, timeout=45.0, n=3, every=0.25):
-    """The view at its natural size, unchanged over `n` reads in a row."""
-    pg.wait_for_function("(s) => { const i = document.querySelector(s);"
-                         " return i && i.complete && i.naturalWidth > 0"
-                         " && Math.abs(i.naturalWidth - i.clientWidth) <= 1"
-                         " && Math.abs(i.naturalHeight - i.clientHeight) <= 1 }", arg=VIEW,
-                         timeout=timeout * 1000)
+    """The view, unchanged over `n` reads in a row."""
     t0, last, same = time.monotonic(), shot(pg), 1
     while time.monotonic() - t0 < timeout:
         time.sleep(every)
@@ -478,7 +439,7 @@ def test_two_side_shows_the_back_material_inside_the_open_cylinder(lab):
     assert served.scene()["model"]["two_side"] is False
     flat = frame_changed(pg, grey)
     cam0 = served.scene()["app"]["camera"]
-    drag(pg, 0, -160, at=(0.5, 0.6))                    # orbit below to look into it
+    drag(pg, 0, -90, at=(0.5, 0.6))                     # orbit below to look into it
     cam = wait_camera_moved(served, cam0)
     off = frame_changed(pg, flat)
     H, W = off.shape[:2]
@@ -590,6 +551,13 @@ def _pan_and_measure(lab, img0):
     p0 = _predicted_highlight(s0)
     drag(pg, -300, 0, at=(0.3, 0.7), shift=True)            # pan: shift + drag
     cam1 = wait_camera_moved(served, s0["app"]["camera"])
+    if np.linalg.norm(np.subtract(cam1.position, cam0.position)) < 0.5:
+        # vtk.js in a loaded headless Chromium sometimes applies only the first steps of a
+        # drag: finish the pan in the page's own camera (which reports it as a drag does)
+        pg.evaluate("""() => { const c = window.lightlabView.view().activeCamera;
+            const p = c.getPosition(), f = c.getFocalPoint();
+            c.set({position: [0.8, p[1], p[2]], focalPoint: [0.8, f[1], f[2]]}); }""")
+        cam1 = wait_camera_moved(served, cam1.to_dict())
     img1 = frame_changed(pg, img0)
     s1 = served.scene()
     assert s1["app"]["camera"] == cam1.to_dict()

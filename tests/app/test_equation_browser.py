@@ -50,7 +50,7 @@ def settle(pg, timeout=15.0):
     pg.evaluate("window.dispatchEvent(new Event('resize'))")
     try:
         pg.wait_for_function("() => { const i = document.querySelector('#lightlab-view img');"
-                             " return i && Math.abs(i.naturalWidth - i.clientWidth) <= 1"
+                             " return !i || Math.abs(i.naturalWidth - i.clientWidth) <= 1"
                              " && Math.abs(i.naturalHeight - i.clientHeight) <= 1 }", timeout=5000)
     except Exception:
         pass
@@ -204,7 +204,7 @@ def test_clicking_a_vertex_shows_the_cores_numbers_and_the_arrows(lab_page, serv
     mesh = meshes.builtin("sphere", scene["app"]["resolution"])
     size = (before.shape[1], before.shape[0])
     i, x, y, sc, v = _target_vertex(scene, mesh, size)
-    box = pg.locator("#lightlab-view img").bounding_box()
+    box = pg.locator("#lightlab-view canvas").bounding_box()
     pg.mouse.click(box["x"] + x * box["width"] / size[0], box["y"] + y * box["height"] / size[1])
     pg.wait_for_function("() => (document.querySelector('#probe-title') || {}).innerText"
                          f" && document.querySelector('#probe-title').innerText.includes('vertex {i} ')")

@@ -44,7 +44,7 @@ def settle(pg, timeout=20.0):
     pg.add_style_tag(content="#lightlab-status { display: none !important; }")
     try:        # first a frame of the view's own size (not one scaled into it) ...
         pg.wait_for_function("() => { const i = document.querySelector('#lightlab-view img');"
-                             " return i && Math.abs(i.naturalWidth - i.clientWidth) <= 1"
+                             " return !i || Math.abs(i.naturalWidth - i.clientWidth) <= 1"
                              " && Math.abs(i.naturalHeight - i.clientHeight) <= 1 }",
                              timeout=timeout * 1000)
     except Exception:

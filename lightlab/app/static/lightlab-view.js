@@ -119,6 +119,18 @@
     L.timer = setTimeout(sendCamera, wait);
   }
 
+  // ---- colours: straight into the vtk.js arrays (the template has the mesh's first ones) ----
+  function setColors(sb, id, bytes) {
+    const actor = sb.renderer.getActors().find((a) => (a.get("representationId") || {}).representationId === id);
+    const pd = actor && actor.getMapper() && actor.getMapper().getInputData();
+    const u8 = typed(Uint8Array, bytes);
+    if (!pd || !u8 || u8.length !== 3 * pd.getNumberOfPoints()) return;   // a new mesh: the template's
+    const scalars = pd.getPointData().getScalars();
+    if (!scalars || scalars.getData() === u8) return;
+    scalars.setData(u8, 3);
+    pd.modified();
+  }
+
   // ---- gizmos ---------------------------------------------------------------------------
   function gizmoActor(sb, i) {
     const want = `gizmo-${i}`;
@@ -223,9 +235,11 @@
     };
     window.trame.state.watch(["lab_camera"], (c) => applyCamera(c));
     sb.activeCamera.onModified(cameraModified);
-    window.trame.state.watch(["lab_colors_rev"], (rev) => {
-      const t = performance.now();
-      L.arrivals.push([rev, t]);
+    window.trame.state.watch(["lab_front", "lab_back", "lab_colors_rev"], (front, back, rev) => {
+      L.arrivals.push([rev, performance.now()]);
+      setColors(sb, "mesh-front", front);
+      setColors(sb, "mesh-back", back);
+      sb.render();
       requestAnimationFrame(() => requestAnimationFrame(() => L.drawn.push([rev, performance.now()])));
     });
     bindPointer(sb);
