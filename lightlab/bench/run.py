@@ -45,6 +45,9 @@ def add_arguments(p):
     p.add_argument("--markdown", metavar="FILE.md", help="write the report (table, targets, profile)")
     p.add_argument("--ui", action="store_true",
                    help="measure slider-to-image latency in headless Chromium instead")
+    p.add_argument("--routes", action="store_true",
+                   help="server CPU per slider change: browser-drawn view, VtkLocalView, server "
+                        "render (teapot and the 101k S3 sphere)")
     from lightlab.bench import classroom
     classroom.add_arguments(p)
 
@@ -149,6 +152,9 @@ def run(args) -> int:
     if args.classroom:
         from lightlab.bench.classroom import run_classroom
         return run_classroom(args)
+    if getattr(args, "routes", False):
+        from lightlab.bench.routes import run_routes
+        return run_routes(args)
     if args.ui:
         from lightlab.bench.ui import run_ui
         return run_ui(args)
