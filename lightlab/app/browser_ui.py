@@ -10,6 +10,7 @@ and the gizmo drags. Everything the page loads comes from lightlab itself (offli
 """
 from __future__ import annotations
 
+from importlib import resources
 from pathlib import Path
 
 from trame.widgets import html, vtk as vtk_widgets
@@ -17,7 +18,7 @@ from trame.widgets import html, vtk as vtk_widgets
 from lightlab.app.view import BACKGROUND, GIZMO_RADIUS
 from lightlab.state import MAX_LIGHTS
 
-STATIC = Path(__file__).parent / "static"
+STATIC = Path(str(resources.files("lightlab.app") / "static"))   # package data (pyproject)
 SCRIPT = "__lightlab/lightlab-view.js"
 # VTK's trackball camera: left rotates, shift+left pans, ctrl+left rolls,
 # ctrl+shift+left and the right button zoom, the middle button pans, the wheel zooms.
