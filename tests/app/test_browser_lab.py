@@ -32,13 +32,14 @@ Thresholds:
   the pixels brighten by more than 8 levels, at most 0.5% darken by more than 8; off again
   gives the same picture.
 - LOCAL_VIEWER: the highlight is the centroid of the sphere's pixels within 3 levels of
-  the brightest, mapped back to a point on the sphere; it lies within 2.5 degrees of the
-  brightest visible vertex lightlab.shade computes for scene.json. A camera pan (a shift +
-  drag in the view: the view direction is unchanged) moves it on the surface by at
-  least 3 degrees (and within 1.5 degrees of what lightlab.shade predicts) with LOCAL_VIEWER
-  on, and by at most 1 degree with it off (a directional light fixed to the world: every
-  vertex colour is then unchanged). 2.5 degrees is about a vertex spacing (2.25 degrees at
-  the sphere's resolution 160): the Gouraud peak sits on a vertex.
+  the brightest, mapped back to a point on the sphere; it lies within 1 degree of the same
+  estimate on `lightlab render` of scene.json (lightlab.shade's colours drawn by the server;
+  the brightest vertex itself is no reference: vertices are 2.25 degrees apart at the
+  sphere's resolution 160). A camera pan (a shift + drag in the view, finished through the
+  page's camera if vtk.js dropped steps: the view direction is unchanged) moves it on the
+  surface by at least 3 degrees (and within 1 degree of what the server's picture says)
+  with LOCAL_VIEWER on, and by at most 1 degree with it off (a directional light fixed to
+  the world: every vertex colour is then unchanged).
 - hostile values (NaN, strings, a 200 000-element array, an object, null, a number for a
   checkbox, a list for a choice...): a message naming the control, the control put back
   in the browser, scene.json exactly unchanged, the view the same (no pixel off by more
@@ -530,19 +531,16 @@ def _measured_highlight(img, cam):
     return n[cy, cx], (cx, cy), float(y.max())
 
 
-def _predicted_highlight(scene):
-    """The visible vertex lightlab.shade makes brightest for scene.json: its normal (world)."""
+def _predicted_highlight(scene, size):
+    """The same estimate on `lightlab render` of scene.json at the page's view size: the
+    server's own picture of lightlab.shade's colours. (The brightest *vertex* is no reference:
+    the sphere's vertices are ~2 degrees apart, as much as the tolerance.)"""
+    from lightlab.app.render import render_scene
     sc = AppScene.from_dict(scene)
-    mesh = meshes.builtin(sc.mesh, sc.resolution)
-    v = sc.view_matrix()
-    pe, ne = sc.eye_geometry(mesh.points, mesh.normals, v)
-    res = lightlab.shade(sc.eye_state(v), pe, ne)
-    lum = np.asarray(res.front)[:, :3].mean(axis=1)
-    facing = (ne * -pe).sum(axis=1) / np.linalg.norm(pe, axis=1) > 0.2
-    lum[~facing] = -1
-    i = int(np.argmax(lum))
-    assert lum[i] < 0.99                                    # no clamp plateau: one peak
-    return np.asarray(mesh.normals[i], float)
+    img = render_scene(sc, size).astype(np.float64)
+    n, _, y = _measured_highlight(img, sc.camera)
+    assert y < 254                                          # no clamp plateau: one peak
+    return n
 
 
 def _pan_and_measure(lab, img0):
@@ -550,12 +548,17 @@ def _pan_and_measure(lab, img0):
     s0 = served.scene()
     cam0 = Camera.from_dict(s0["app"]["camera"])
     h0, px0, _ = _measured_highlight(img0, cam0)
-    p0 = _predicted_highlight(s0)
+    size = img0.shape[1], img0.shape[0]
+    p0 = _predicted_highlight(s0, size)
     drag(pg, -300, 0, at=(0.3, 0.7), shift=True)            # pan: shift + drag
-    cam1 = wait_camera_moved(served, s0["app"]["camera"])
+    try:
+        cam1 = wait_camera_moved(served, s0["app"]["camera"], timeout=10)
+    except AssertionError:
+        cam1 = cam0
     if np.linalg.norm(np.subtract(cam1.position, cam0.position)) < 0.5:
         # vtk.js in a loaded headless Chromium sometimes applies only the first steps of a
-        # drag: finish the pan in the page's own camera (which reports it as a drag does)
+        # drag, or none: finish the pan in the page's own camera (which reports it to the
+        # server as a drag does: the camera's modified event)
         pg.evaluate("""() => { const c = window.lightlabView.view().activeCamera;
             const p = c.getPosition(), f = c.getFocalPoint();
             c.set({position: [0.8, p[1], p[2]], focalPoint: [0.8, f[1], f[2]]}); }""")
@@ -570,7 +573,7 @@ def _pan_and_measure(lab, img0):
     assert np.allclose(d0, d1, atol=1e-9) and np.allclose(cam0.view_up, cam1.view_up, atol=1e-9)
     assert np.linalg.norm(shift) > 0.3
     h1, px1, _ = _measured_highlight(img1, cam1)
-    p1 = _predicted_highlight(s1)
+    p1 = _predicted_highlight(s1, size)
     return {"moved_deg": angle_deg(h0, h1), "predicted_moved_deg": angle_deg(p0, p1),
             "error_deg": (angle_deg(h0, p0), angle_deg(h1, p1)), "pixels": (px0, px1),
             "pan": shift.round(3).tolist()}
@@ -591,9 +594,9 @@ def test_local_viewer_moves_the_highlight_with_the_eye(lab):
         results[local] = _pan_and_measure(lab, frame_changed(pg, dull))
     print(f"\nLOCAL_VIEWER on: {results[True]}\nLOCAL_VIEWER off: {results[False]}")
     for r in results.values():
-        assert max(r["error_deg"]) <= 2.5, r
+        assert max(r["error_deg"]) <= 1.0, r
     assert results[True]["moved_deg"] >= 3.0
-    assert abs(results[True]["moved_deg"] - results[True]["predicted_moved_deg"]) <= 1.5
+    assert abs(results[True]["moved_deg"] - results[True]["predicted_moved_deg"]) <= 1.0
     assert results[False]["moved_deg"] <= 1.0
 
 
