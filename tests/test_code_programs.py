@@ -1,5 +1,6 @@
-"""Real programs pasted: the Red Book's light.c, material.c, colormat.c, movelight.c and the
-Python teapots (tests/programs/) give the states their calls make; hostile text is refused."""
+"""Whole programs pasted: our classic-GLUT-style test programs in tests/programs/ (light.c,
+material.c, colormat.c, movelight.c, teapots.py, preproc.c) give the states their calls make,
+checked against values worked out by hand from the calls; hostile text is refused."""
 import math
 import time
 from pathlib import Path
@@ -21,30 +22,35 @@ def test_light_c_whole_file():
     assert not r.python and len(r.draws) == 1
     d = r.draws[0]
     s = d.state
-    assert d.name == "glutSolidSphere" and d.args == {"radius": 1, "slices": 20, "stacks": 16}
+    assert d.name == "glutSolidSphere" and d.args == {"radius": 1.25, "slices": 24, "stacks": 18}
     assert s.lighting and s.lights[0].enabled and not any(L.enabled for L in s.lights[1:])
-    assert s.front.specular == (1.0, 1.0, 1.0, 1.0) and s.front.shininess == 50.0
+    assert s.front.specular == (0.9, 0.9, 0.8, 1.0) and s.front.shininess == 40.0
     assert s.back.specular == (0.0, 0.0, 0.0, 1.0)              # GL_FRONT only
-    assert s.lights[0].position == (1.0, 1.0, 1.0, 0.0)        # identity modelview at init()
-    # main -> glutMainLoop -> reshape(500, 500): glOrtho(-1.5, 1.5, -1.5, 1.5, -10, 10)
-    np.testing.assert_allclose(np.diag(d.projection), [1 / 1.5, 1 / 1.5, -0.1, 1])
-    assert r.clear_color == (0.0, 0.0, 0.0, 0.0) and r.shade_model == "smooth"
+    assert s.front.diffuse == (0.8, 0.8, 0.8, 1.0)              # never set: GL's default
+    assert s.lights[0].position == (-0.5, 2.0, 1.5, 0.0)       # identity modelview at init()
+    # main -> glutMainLoop -> reshape(480, 360): width > height, so
+    # glOrtho(-2 * 4/3, 2 * 4/3, -2, 2, -8, 8): diagonal 2/(16/3), 2/4, -2/16, 1
+    np.testing.assert_allclose(np.diag(d.projection), [0.375, 0.5, -0.125, 1])
+    assert r.clear_color == (0.05, 0.05, 0.1, 1.0) and r.shade_model == "smooth"
     for name in ("glutInit", "glutCreateWindow", "glutKeyboardFunc"):
         assert name in r.ignored
     assert r.errors == []
 
 
-def test_light_c_init_alone():
+def test_light_c_setup_half_alone():
+    """Globals, the static helper and init() without the rest: init() runs on its own
+    (no main, no main loop) and reaches setup_lighting()."""
     text = (PROGRAMS / "light.c").read_text()
-    init = text[text.index("void init(void)"):text.index("void display(void)")]
-    r = read_code(init)
-    assert r.state.front.shininess == 50.0 and r.state.lighting and r.draws == []
+    setup = text[:text.index("void display(void)")]
+    r = read_code(setup)
+    assert r.state.front.shininess == 40.0 and r.state.lighting and r.draws == []
+    assert r.state.lights[0].position == (-0.5, 2.0, 1.5, 0.0)
 
 
 MATERIAL_C = [  # (ambient, specular, shininess, emission) of the 12 spheres, row by row
-    (a, s, sh, e) for a in ((0, 0, 0, 1), (0.7, 0.7, 0.7, 1), (0.8, 0.8, 0.2, 1))
-    for s, sh, e in (((0, 0, 0, 1), 0, (0, 0, 0, 1)), ((1, 1, 1, 1), 5, (0, 0, 0, 1)),
-                     ((1, 1, 1, 1), 100, (0, 0, 0, 1)), ((0, 0, 0, 1), 0, (0.3, 0.2, 0.2, 0)))]
+    (a, s, sh, e) for a in ((0, 0, 0, 1), (0.5, 0.5, 0.5, 1), (0.2, 0.4, 0.7, 1))
+    for s, sh, e in (((0, 0, 0, 1), 0, (0, 0, 0, 1)), ((0.9, 0.9, 0.9, 1), 12, (0, 0, 0, 1)),
+                     ((0.9, 0.9, 0.9, 1), 90, (0, 0, 0, 1)), ((0, 0, 0, 1), 0, (0.1, 0.25, 0.1, 0)))]
 
 
 def test_material_c_twelve_spheres():
@@ -53,15 +59,17 @@ def test_material_c_twelve_spheres():
     for k, (d, (amb, spec, shine, emi)) in enumerate(zip(r.draws, MATERIAL_C)):
         f = d.state.front
         assert (f.ambient, f.specular, f.shininess, f.emission) == (amb, spec, shine, emi), k
-        assert f.diffuse == (0.1, 0.5, 0.8, 1.0)
-        x, y = (-3.75, -1.25, 1.25, 3.75)[k % 4], (3.0, 0.0, -3.0)[k // 4]
-        np.testing.assert_allclose(d.modelview[:3, 3], [x, y, 0])
+        assert f.diffuse == (0.8, 0.3, 0.2, 1.0)
+        x, y = (-4.5, -1.5, 1.5, 4.5)[k % 4], (3.0, 0.0, -3.0)[k // 4]
+        np.testing.assert_allclose(d.modelview, [[1, 0, 0, x], [0, 1, 0, y], [0, 0, 1, 0],
+                                                 [0, 0, 0, 1]])        # each push/pop undone
+        assert d.name == "glutSolidSphere" and d.args["radius"] == 1.2
     s = r.state
-    assert s.model.ambient == (0.4, 0.4, 0.4, 1.0) and not s.model.local_viewer
-    assert s.lights[0].ambient == (0.0, 0.0, 0.0, 1.0) and s.lights[0].position == (0, 3, 2, 0)
-    assert r.clear_color == (0.0, 0.1, 0.1, 0.0)
-    # reshape(600, 450): w > 2h is false -> glOrtho(-6, 6, -3*900/600, 3*900/600, ...)
-    np.testing.assert_allclose(r.draws[0].projection[1, 1], 2 / (2 * 3.0 * 900 / 600))
+    assert s.model.ambient == (0.3, 0.3, 0.3, 1.0) and not s.model.local_viewer
+    assert s.lights[0].ambient == (0.0, 0.0, 0.0, 1.0) and s.lights[0].position == (1, 4, 3, 0)
+    assert r.clear_color == (0.1, 0.1, 0.15, 0.0) and r.errors == []
+    # reshape(640, 400): aspect 1.6 < 2 -> glOrtho(-8, 8, -8/1.6, 8/1.6, -10, 10) = (-8, 8, -5, 5)
+    np.testing.assert_allclose(np.diag(r.draws[0].projection), [2 / 16, 2 / 10, -0.1, 1])
 
 
 def test_colormat_c_color_material_takes_the_current_colour():
@@ -69,24 +77,34 @@ def test_colormat_c_color_material_takes_the_current_colour():
     s = r.draws[0].state
     assert s.color_material.enabled and s.color_material.face == "front"
     assert s.color_material.mode == "diffuse"
-    # glEnable(GL_COLOR_MATERIAL) copies the current colour (white) over the 0.5 grey
-    assert s.front.diffuse == (1.0, 1.0, 1.0, 1.0) and s.back.diffuse == (0.8, 0.8, 0.8, 1.0)
-    assert s.front.shininess == 25.0
+    # glEnable(GL_COLOR_MATERIAL) copies the current colour (glColor4fv(paint)) over the
+    # 0.6 grey; the back face and the untracked front terms keep theirs
+    assert s.front.diffuse == (0.2, 0.7, 0.4, 1.0) and s.back.diffuse == (0.8, 0.8, 0.8, 1.0)
+    assert s.front.ambient == (0.2, 0.2, 0.2, 1.0) and s.front.specular == (0.7, 0.7, 0.7, 1.0)
+    assert s.front.shininess == 35.0
+    d = r.draws[0]
+    assert d.name == "glutSolidTorus" and d.args["inner_radius"] == 0.4
+    c = math.cos(math.radians(35.0))       # resize: translate z -5; draw: rotate 35 about x
+    np.testing.assert_allclose(d.modelview[1:3, 1:3], [[c, -math.sin(math.radians(35.0))],
+                                                       [math.sin(math.radians(35.0)), c]])
+    np.testing.assert_allclose(d.modelview[:3, 3], [0, 0, -5])
 
 
 @pytest.mark.parametrize("spin", [0, 30, 90])
 def test_movelight_c_rotated_light(spin):
-    text = (PROGRAMS / "movelight.c").read_text().replace("static int spin = 0;",
-                                                          f"static int spin = {spin};")
-    r = read_code(text)
-    cube, torus = r.draws
-    assert cube.name == "glutWireCube" and not cube.state.lighting
+    text = (PROGRAMS / "movelight.c").read_text()
+    assert "static int angle = 0;" in text
+    r = read_code(text.replace("static int angle = 0;", f"static int angle = {spin};"))
+    marker, torus = r.draws
+    assert marker.name == "glutWireSphere" and not marker.state.lighting
     assert torus.name == "glutSolidTorus" and torus.state.lighting
-    a = math.radians(spin)   # lookAt = translate(0, 0, -5); rotate spin about x; (0, 0, 1.5, 1)
-    np.testing.assert_allclose(torus.state.lights[0].position,
-                               [0, -1.5 * math.sin(a), 1.5 * math.cos(a) - 5, 1], atol=1e-12)
-    np.testing.assert_allclose(torus.modelview[:3, 3], [0, 0, -5])
-    assert cube.state.current_color == (0.0, 1.0, 1.0, 1.0)
+    # lookAt from (0, 0, 6) = translate(0, 0, -6); rotate about y: (0, 1.5, 2) -> (2 sin, 1.5, 2 cos)
+    a = math.radians(spin)
+    where = [2 * math.sin(a), 1.5, 2 * math.cos(a) - 6]
+    np.testing.assert_allclose(torus.state.lights[0].position, where + [1], atol=1e-12)
+    np.testing.assert_allclose(marker.modelview[:3, 3], where, atol=1e-12)   # drawn at the light
+    np.testing.assert_allclose(torus.modelview[:3, 3], [0, 0, -6])
+    assert marker.state.current_color == (1.0, 0.9, 0.2, 1.0)
 
 
 def test_teapots_py_24_materials():
@@ -99,7 +117,10 @@ def test_teapots_py_24_materials():
     assert jade.state.front.diffuse == (0.54, 0.89, 0.63, 1.0)
     assert yellow_rubber.state.front.specular == (0.7, 0.7, 0.04, 1.0)
     assert yellow_rubber.state.front.shininess == pytest.approx(0.078125 * 128.0)
-    np.testing.assert_allclose(yellow_rubber.modelview[:3, 3], [14, 2, 0])
+    np.testing.assert_allclose(yellow_rubber.modelview[:3, 3], [17, 2, 0])   # row 3, column 5
+    np.testing.assert_allclose(jade.modelview[:3, 3], [5, 11, 0])            # row 0, column 1
+    # reshape(600, 420): narrower than 19:13, so glOrtho(0, 19, 0, 19 * 420 / 600, -10, 10)
+    np.testing.assert_allclose(np.diag(emerald.projection), [2 / 19, 2 / 13.3, -0.1, 1])
     assert all(d.front_face == "cw" for d in r.draws)
     assert r.draws[0].state.normalize
     # the display list was compiled in init() and drew nothing until glCallList
@@ -196,12 +217,12 @@ def test_code_view_applies_a_whole_program_and_keeps_the_scene_on_error():
     out = codeview.apply_code(sc, (PROGRAMS / "material.c").read_text())
     assert out.ok, out.message
     assert "12 draw calls" in out.message and "ignored: glutInit" in out.message
-    assert out.scene.background == (0.0, 0.1, 0.1) and out.scene.shade_model == "smooth"
-    assert out.scene.state.model.ambient == (0.4, 0.4, 0.4, 1.0)
+    assert out.scene.background == (0.1, 0.1, 0.15) and out.scene.shade_model == "smooth"
+    assert out.scene.state.model.ambient == (0.3, 0.3, 0.3, 1.0)
     flat = codeview.apply_code(sc, "glShadeModel(GL_FLAT);")
     assert flat.ok and flat.scene.shade_model == "flat"
     assert AppScene.from_dict(flat.scene.to_dict()).shade_model == "flat"
-    assert AppScene.from_dict(out.scene.to_dict()).background == (0.0, 0.1, 0.1)
+    assert AppScene.from_dict(out.scene.to_dict()).background == (0.1, 0.1, 0.15)
     bad = codeview.apply_code(sc, "glShadeModel(GL_FLAT);\nglLightf(GL_LIGHT0, GL_SPOT_CUTOFF, 95);")
     assert not bad.ok and "line 2" in bad.message and bad.scene is sc
 

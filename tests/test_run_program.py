@@ -22,7 +22,7 @@ def test_state_out_has_one_state_per_draw_call(tmp_path, capsys):
     states = [LightingState.from_dict(s) for s in d["states"]]          # valid states
     assert states[0].front.shininess == pytest.approx(76.8)
     assert d["draws"][0]["name"] == "glutSolidTeapot" and d["draws"][0]["front_face"] == "cw"
-    assert d["window_size"] == [500, 600] and "glutCreateWindow" in d["ignored"]
+    assert d["window_size"] == [600, 420] and "glutCreateWindow" in d["ignored"]
     text = capsys.readouterr().out
     assert "24 draw calls" in text and "ignored: glutInit" in text
 
@@ -33,6 +33,9 @@ def test_run_and_paste_agree():
         pasted = read_code((PROGRAMS / name).read_text()).draws
         assert [d.state.to_dict() for d in ran] == [d.state.to_dict() for d in pasted]
         assert [d.line for d in ran] == [d.line for d in pasted]
+        for a, b in zip(ran, pasted):          # where each draw sits, not only its lighting
+            np.testing.assert_array_equal(a.modelview, b.modelview)
+            np.testing.assert_array_equal(a.projection, b.projection)
 
 
 def test_the_real_opengl_modules_come_back():
@@ -76,7 +79,7 @@ def test_render_writes_a_png(tmp_path):
     assert main(["run", str(PROGRAMS / "light.py"), "--render", str(out), "--size", "160x160"]) == 0
     img = np.asarray(Image.open(out))
     assert img.shape == (160, 160, 3)
-    assert tuple(img[2, 2]) == (26, 26, 51)                  # glClearColor(0.1, 0.1, 0.2)
+    assert tuple(img[2, 2]) == (0, 51, 102)                  # glClearColor(0.0, 0.2, 0.4)
     assert img[80, 80].mean() > 60                           # the lit sphere in the middle
 
 

@@ -1,5 +1,6 @@
-"""PyOpenGL Red Book programs on real OpenGL (Mesa, GLUT stubbed) against `lightlab run`:
-the same lighting state, modelview and projection at every draw call, within 1e-5."""
+"""Our PyOpenGL test programs (tests/programs/) on real OpenGL (Mesa, GLUT stubbed) against
+`lightlab run`: the same lighting state, modelview and projection at every draw call, within
+1e-5."""
 from pathlib import Path
 
 import numpy as np
@@ -54,6 +55,8 @@ def test_the_programs_move_their_lights(mesa):
     defaults where the programs change them."""
     draws = run_program(PROGRAMS / "movelight.py").draws
     assert not draws[0].state.lighting and draws[1].state.lighting
-    np.testing.assert_allclose(draws[1].state.lights[0].position[1], -0.75, atol=1e-12)
+    # ANGLE 30 about y carries (0, 1.5, 2) to (2 sin 30, 1.5, 2 cos 30); the eye is 6 back
+    np.testing.assert_allclose(draws[1].state.lights[0].position,
+                               [1.0, 1.5, 3 ** 0.5 - 6, 1.0], atol=1e-12)
     teapots = run_program(PROGRAMS / "teapots.py").draws
     assert teapots[0].state.front.shininess != teapots[1].state.front.shininess

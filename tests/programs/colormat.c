@@ -1,87 +1,75 @@
-/*
- * colormat.c (after the OpenGL Programming Guide)
- * After initialization, the program will be in
- * ColorMaterial mode.  Interaction:  pressing the
- * mouse buttons will change the diffuse reflection values.
+/* colormat.c -- lightlab's own test program: glColorMaterial driving the front diffuse
+ * term. setup() gives the front face a grey diffuse, sets a current colour, and only
+ * then enables GL_COLOR_MATERIAL, so the enable itself must copy that colour into the
+ * tracked term, as the GL spec says. Exercised by the reader: a global GLfloat[4]
+ * passed to glColor4fv, glMaterialf with a literal, a tilted torus, and a mouse
+ * callback that edits the global and never runs here.
  */
 #include <GL/glut.h>
 #include <stdlib.h>
 
-GLfloat diffuseMaterial[4] = { 0.5, 0.5, 0.5, 1.0 };
+GLfloat paint[4] = { 0.2, 0.7, 0.4, 1.0 };
 
-/*  Initialize material property, light source, lighting model,
- *  and depth buffer.
- */
-void init(void)
+void setup(void)
 {
-   GLfloat mat_specular[] = { 1.0, 1.0, 1.0, 1.0 };
-   GLfloat light_position[] = { 1.0, 1.0, 1.0, 0.0 };
+   GLfloat grey[] = { 0.6, 0.6, 0.6, 1.0 };
+   GLfloat spec[] = { 0.7, 0.7, 0.7, 1.0 };
+   GLfloat lamp_dir[] = { 2.0, 2.0, 3.0, 0.0 };
 
-   glClearColor (0.0, 0.0, 0.0, 0.0);
-   glShadeModel (GL_SMOOTH);
+   glClearColor(0.0, 0.0, 0.0, 1.0);
    glEnable(GL_DEPTH_TEST);
-   glMaterialfv(GL_FRONT, GL_DIFFUSE, diffuseMaterial);
-   glMaterialfv(GL_FRONT, GL_SPECULAR, mat_specular);
-   glMaterialf(GL_FRONT, GL_SHININESS, 25.0);
-   glLightfv(GL_LIGHT0, GL_POSITION, light_position);
-   glEnable(GL_LIGHTING);
+   glMaterialfv(GL_FRONT, GL_DIFFUSE, grey);
+   glMaterialfv(GL_FRONT, GL_SPECULAR, spec);
+   glMaterialf(GL_FRONT, GL_SHININESS, 35.0);
+   glLightfv(GL_LIGHT0, GL_POSITION, lamp_dir);
    glEnable(GL_LIGHT0);
+   glEnable(GL_LIGHTING);
 
+   glColor4fv(paint);
    glColorMaterial(GL_FRONT, GL_DIFFUSE);
    glEnable(GL_COLOR_MATERIAL);
 }
 
-void display(void)
+void draw(void)
 {
-   glClear (GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-   glutSolidSphere(1.0, 20, 16);
-   glFlush ();
+   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+   glPushMatrix();
+   glRotatef(35.0, 1.0, 0.0, 0.0);
+   glutSolidTorus(0.4, 1.0, 24, 32);
+   glPopMatrix();
+   glFlush();
 }
 
-void reshape (int w, int h)
+void resize(int w, int h)
 {
-   glViewport (0, 0, (GLsizei) w, (GLsizei) h);
-   glMatrixMode (GL_PROJECTION);
+   glViewport(0, 0, (GLsizei) w, (GLsizei) h);
+   glMatrixMode(GL_PROJECTION);
    glLoadIdentity();
-   if (w <= h)
-      glOrtho (-1.5, 1.5, -1.5*(GLfloat)h/(GLfloat)w,
-         1.5*(GLfloat)h/(GLfloat)w, -10.0, 10.0);
-   else
-      glOrtho (-1.5*(GLfloat)w/(GLfloat)h,
-         1.5*(GLfloat)w/(GLfloat)h, -1.5, 1.5, -10.0, 10.0);
+   gluPerspective(35.0, (GLfloat) w / (GLfloat) h, 1.0, 15.0);
    glMatrixMode(GL_MODELVIEW);
    glLoadIdentity();
+   glTranslatef(0.0, 0.0, -5.0);
 }
 
-/* ARGSUSED2 */
-void mouse(int button, int state, int x, int y)
+void click(int button, int state, int x, int y)
 {
-   switch (button) {
-      case GLUT_LEFT_BUTTON:
-         if (state == GLUT_DOWN) {      /*  change red  */
-            diffuseMaterial[0] += 0.1;
-            if (diffuseMaterial[0] > 1.0)
-               diffuseMaterial[0] = 0.0;
-            glColor4fv(diffuseMaterial);
-            glutPostRedisplay();
-         }
-         break;
-      default:
-         break;
+   if (button == GLUT_LEFT_BUTTON && state == GLUT_DOWN) {
+      paint[1] = paint[1] >= 0.95 ? 0.0 : paint[1] + 0.1;   /* cycle the green */
+      glColor4fv(paint);
+      glutPostRedisplay();
    }
 }
 
-int main(int argc, char** argv)
+int main(int argc, char **argv)
 {
    glutInit(&argc, argv);
-   glutInitDisplayMode (GLUT_SINGLE | GLUT_RGB | GLUT_DEPTH);
-   glutInitWindowSize (500, 500);
-   glutInitWindowPosition (100, 100);
-   glutCreateWindow (argv[0]);
-   init ();
-   glutDisplayFunc(display);
-   glutReshapeFunc(reshape);
-   glutMouseFunc(mouse);
+   glutInitDisplayMode(GLUT_SINGLE | GLUT_RGB | GLUT_DEPTH);
+   glutInitWindowSize(400, 400);
+   glutCreateWindow("colour material");
+   setup();
+   glutDisplayFunc(draw);
+   glutReshapeFunc(resize);
+   glutMouseFunc(click);
    glutMainLoop();
    return 0;
 }

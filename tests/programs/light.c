@@ -1,75 +1,73 @@
-/*
- *  light.c (after the OpenGL Programming Guide, chapter 5)
- *  This program demonstrates the use of the OpenGL lighting
- *  model.  A sphere is drawn using a grey material characteristic.
- *  A single light source illuminates the object.
+/* light.c -- lightlab's own test program: one glossy sphere under one directional
+ * light, in the classic GLUT style. Exercised by the reader: file-scope GLfloat
+ * arrays and a GLfloat scalar, a static helper called from init(), glMaterialf with
+ * a variable, (GLfloat) casts in an aspect-keeping glOrtho, a keyboard callback that
+ * never runs, and main()'s GLUT calls (listed as ignored) up to glutMainLoop, which
+ * calls reshape(480, 360) and then display().
  */
 #include <GL/glut.h>
 #include <stdlib.h>
 
-/*  Initialize material property, light source, lighting model,
- *  and depth buffer.
- */
+static GLfloat highlight[] = { 0.9, 0.9, 0.8, 1.0 };    /* warm white specular */
+static GLfloat sun_dir[] = { -0.5, 2.0, 1.5, 0.0 };     /* w = 0: a direction */
+static GLfloat gloss = 40.0;
+
+static void setup_lighting(void)
+{
+   glMaterialfv(GL_FRONT, GL_SPECULAR, highlight);
+   glMaterialf(GL_FRONT, GL_SHININESS, gloss);
+   glLightfv(GL_LIGHT0, GL_POSITION, sun_dir);   /* modelview is still the identity */
+   glEnable(GL_LIGHT0);
+   glEnable(GL_LIGHTING);
+}
+
 void init(void)
 {
-   GLfloat mat_specular[] = { 1.0, 1.0, 1.0, 1.0 };
-   GLfloat mat_shininess[] = { 50.0 };
-   GLfloat light_position[] = { 1.0, 1.0, 1.0, 0.0 };
-
-   glClearColor (0.0, 0.0, 0.0, 0.0);
-   glShadeModel (GL_SMOOTH);
-
-   glMaterialfv(GL_FRONT, GL_SPECULAR, mat_specular);
-   glMaterialfv(GL_FRONT, GL_SHININESS, mat_shininess);
-   glLightfv(GL_LIGHT0, GL_POSITION, light_position);
-
-   glEnable(GL_LIGHTING);
-   glEnable(GL_LIGHT0);
+   glClearColor(0.05, 0.05, 0.1, 1.0);
+   glShadeModel(GL_SMOOTH);
    glEnable(GL_DEPTH_TEST);
+   setup_lighting();
 }
 
 void display(void)
 {
-   glClear (GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-   glutSolidSphere (1.0, 20, 16);
-   glFlush ();
+   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+   glutSolidSphere(1.25, 24, 18);
+   glFlush();
 }
 
-void reshape (int w, int h)
+void reshape(int width, int height)
 {
-   glViewport (0, 0, (GLsizei) w, (GLsizei) h);
-   glMatrixMode (GL_PROJECTION);
+   GLfloat half = 2.0;
+
+   glViewport(0, 0, (GLsizei) width, (GLsizei) height);
+   glMatrixMode(GL_PROJECTION);
    glLoadIdentity();
-   if (w <= h)
-      glOrtho (-1.5, 1.5, -1.5*(GLfloat)h/(GLfloat)w,
-         1.5*(GLfloat)h/(GLfloat)w, -10.0, 10.0);
+   if (width > height)
+      glOrtho(-half * (GLfloat) width / (GLfloat) height, half * (GLfloat) width / (GLfloat) height,
+              -half, half, -8.0, 8.0);
    else
-      glOrtho (-1.5*(GLfloat)w/(GLfloat)h,
-         1.5*(GLfloat)w/(GLfloat)h, -1.5, 1.5, -10.0, 10.0);
+      glOrtho(-half, half, -half * (GLfloat) height / (GLfloat) width,
+              half * (GLfloat) height / (GLfloat) width, -8.0, 8.0);
    glMatrixMode(GL_MODELVIEW);
    glLoadIdentity();
 }
 
-/* ARGSUSED1 */
 void keyboard(unsigned char key, int x, int y)
 {
-   switch (key) {
-      case 27:
-         exit(0);
-         break;
-   }
+   if (key == 27 || key == 'q')
+      exit(0);
 }
 
-int main(int argc, char** argv)
+int main(int argc, char **argv)
 {
    glutInit(&argc, argv);
-   glutInitDisplayMode (GLUT_SINGLE | GLUT_RGB | GLUT_DEPTH);
-   glutInitWindowSize (500, 500);
-   glutInitWindowPosition (100, 100);
-   glutCreateWindow (argv[0]);
-   init ();
-   glutDisplayFunc(display);
+   glutInitDisplayMode(GLUT_SINGLE | GLUT_RGB | GLUT_DEPTH);
+   glutInitWindowSize(480, 360);
+   glutCreateWindow("one light");
+   init();
    glutReshapeFunc(reshape);
+   glutDisplayFunc(display);
    glutKeyboardFunc(keyboard);
    glutMainLoop();
    return 0;

@@ -1,41 +1,54 @@
-"""light.py: the OpenGL Programming Guide's light.c in PyOpenGL, with a flat-shaded,
-two-sided immediate-mode quad strip beside the sphere."""
+"""light.py -- lightlab's own test program: flat shading and two-sided lighting in
+PyOpenGL. A coarse sphere (few slices, so the flat facets show) sits above a tilted
+fan of two triangles whose back face is turned towards the viewer; GL_BACK has its own
+diffuse colour. Exercised by `lightlab run` and the reader alike: glShadeModel(GL_FLAT),
+glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_TRUE), per-vertex glNormal3f inside
+glBegin/glEnd, glRotatef/glTranslatef under push/pop, and the main guard."""
 import sys
 
 from OpenGL.GL import *
 from OpenGL.GLU import *
 from OpenGL.GLUT import *
 
+FRONT_SPECULAR = [0.8, 0.8, 0.8, 1.0]
+BACK_DIFFUSE = (0.9, 0.5, 0.1, 1.0)
+LAMP = [-1.0, 1.0, 2.0, 0.0]
+
 
 def init():
-    mat_specular = [1.0, 1.0, 1.0, 1.0]
-    mat_shininess = [50.0]
-    light_position = [1.0, 1.0, 1.0, 0.0]
-    glClearColor(0.1, 0.1, 0.2, 0.0)
+    glClearColor(0.0, 0.2, 0.4, 1.0)
     glShadeModel(GL_FLAT)
-    glMaterialfv(GL_FRONT, GL_SPECULAR, mat_specular)
-    glMaterialfv(GL_FRONT, GL_SHININESS, mat_shininess)
-    glMaterialfv(GL_BACK, GL_DIFFUSE, (0.2, 0.6, 0.9, 1.0))
-    glLightfv(GL_LIGHT0, GL_POSITION, light_position)
+    glMaterialfv(GL_FRONT, GL_SPECULAR, FRONT_SPECULAR)
+    glMaterialf(GL_FRONT, GL_SHININESS, 30.0)
+    glMaterialfv(GL_BACK, GL_DIFFUSE, BACK_DIFFUSE)
+    glLightfv(GL_LIGHT0, GL_POSITION, LAMP)
     glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_TRUE)
-    glEnable(GL_LIGHTING)
     glEnable(GL_LIGHT0)
+    glEnable(GL_LIGHTING)
     glEnable(GL_DEPTH_TEST)
+
+
+def fan():
+    """Two triangles sharing an edge, wound so the +z side is the front."""
+    glBegin(GL_TRIANGLES)
+    glNormal3f(0.0, 0.0, 1.0)
+    glVertex3f(-1.2, 0.0, 0.0)
+    glVertex3f(0.0, -0.4, 0.0)
+    glVertex3f(0.0, 0.4, 0.0)
+    glNormal3f(0.2, -0.2, 0.95)
+    glVertex3f(0.0, -0.4, 0.0)
+    glVertex3f(1.2, 0.0, 0.0)
+    glVertex3f(0.0, 0.4, 0.0)
+    glEnd()
 
 
 def display():
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT)
-    glutSolidSphere(1.0, 20, 16)
+    glutSolidSphere(0.9, 12, 8)
     glPushMatrix()
-    glTranslatef(0.0, -1.2, 0.0)
-    glRotatef(-60.0, 1.0, 0.0, 0.0)
-    glBegin(GL_TRIANGLES)
-    glNormal3f(0.0, 0.0, 1.0)
-    glVertex3f(-1.0, -0.3, 0.0)
-    glVertex3f(1.0, -0.3, 0.0)
-    glNormal3f(0.3, 0.3, 0.9)
-    glVertex3f(0.0, 0.5, 0.0)
-    glEnd()
+    glTranslatef(0.0, -1.3, 0.2)
+    glRotatef(110.0, 1.0, 0.0, 0.0)
+    fan()
     glPopMatrix()
     glFlush()
 
@@ -44,10 +57,11 @@ def reshape(w, h):
     glViewport(0, 0, w, h)
     glMatrixMode(GL_PROJECTION)
     glLoadIdentity()
-    if w <= h:
-        glOrtho(-1.5, 1.5, -1.5 * h / w, 1.5 * h / w, -10.0, 10.0)
+    aspect = w / h
+    if aspect >= 1.0:
+        glOrtho(-1.6 * aspect, 1.6 * aspect, -1.6, 1.6, -5.0, 5.0)
     else:
-        glOrtho(-1.5 * w / h, 1.5 * w / h, -1.5, 1.5, -10.0, 10.0)
+        glOrtho(-1.6, 1.6, -1.6 / aspect, 1.6 / aspect, -5.0, 5.0)
     glMatrixMode(GL_MODELVIEW)
     glLoadIdentity()
 
@@ -55,9 +69,9 @@ def reshape(w, h):
 if __name__ == "__main__":
     glutInit(sys.argv)
     glutInitDisplayMode(GLUT_SINGLE | GLUT_RGB | GLUT_DEPTH)
-    glutInitWindowSize(500, 500)
-    glutCreateWindow(b"light")
+    glutInitWindowSize(420, 420)
+    glutCreateWindow(b"flat and two-sided")
     init()
-    glutDisplayFunc(display)
     glutReshapeFunc(reshape)
+    glutDisplayFunc(display)
     glutMainLoop()

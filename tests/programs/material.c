@@ -1,216 +1,99 @@
-/*
- * material.c (after the OpenGL Programming Guide)
- * This program demonstrates the use of the GL lighting model.
- * Several objects are drawn using different material characteristics.
- * A single light source illuminates the objects.
+/* material.c -- lightlab's own test program: a 3 x 4 grid of spheres that share one
+ * diffuse colour and differ in the other glMaterial terms. Rows: no ambient
+ * reflection, grey ambient, blue-tinted ambient. Columns: matte, broad highlight,
+ * tight highlight, emissive. Exercised by the reader: a 2-D static array whose rows are
+ * passed to a helper taking GLfloat pointers, a for loop in display(), push/pop around
+ * glTranslatef, glLightModelfv with a one-value array, and a reshape() that keeps the
+ * aspect with a local GLfloat.
  */
 #include <stdlib.h>
 #include <GL/glut.h>
 
-/*  Initialize z-buffer, projection matrix, light source,
- *  and lighting model.  Do not specify a material property here.
- */
+static GLfloat clay[] = { 0.8, 0.3, 0.2, 1.0 };
+static GLfloat none[] = { 0.0, 0.0, 0.0, 1.0 };
+static GLfloat shine_colour[] = { 0.9, 0.9, 0.9, 1.0 };
+static GLfloat glow[] = { 0.1, 0.25, 0.1, 0.0 };
+static GLfloat row_ambient[3][4] = {
+   { 0.0, 0.0, 0.0, 1.0 },
+   { 0.5, 0.5, 0.5, 1.0 },
+   { 0.2, 0.4, 0.7, 1.0 }
+};
+
 void init(void)
 {
-   GLfloat ambient[] = { 0.0, 0.0, 0.0, 1.0 };
-   GLfloat diffuse[] = { 1.0, 1.0, 1.0, 1.0 };
-   GLfloat specular[] = { 1.0, 1.0, 1.0, 1.0 };
-   GLfloat position[] = { 0.0, 3.0, 2.0, 0.0 };
-   GLfloat lmodel_ambient[] = { 0.4, 0.4, 0.4, 1.0 };
-   GLfloat local_view[] = { 0.0 };
+   GLfloat lamp_ambient[] = { 0.0, 0.0, 0.0, 1.0 };
+   GLfloat lamp_colour[] = { 1.0, 1.0, 1.0, 1.0 };
+   GLfloat lamp_dir[] = { 1.0, 4.0, 3.0, 0.0 };
+   GLfloat scene_ambient[] = { 0.3, 0.3, 0.3, 1.0 };
+   GLfloat infinite_viewer[] = { 0.0 };
 
-   glClearColor(0.0, 0.1, 0.1, 0.0);
+   glClearColor(0.1, 0.1, 0.15, 0.0);
    glEnable(GL_DEPTH_TEST);
    glShadeModel(GL_SMOOTH);
-
-   glLightfv(GL_LIGHT0, GL_AMBIENT, ambient);
-   glLightfv(GL_LIGHT0, GL_DIFFUSE, diffuse);
-   glLightfv(GL_LIGHT0, GL_POSITION, position);
-   glLightModelfv(GL_LIGHT_MODEL_AMBIENT, lmodel_ambient);
-   glLightModelfv(GL_LIGHT_MODEL_LOCAL_VIEWER, local_view);
-
+   glLightfv(GL_LIGHT0, GL_AMBIENT, lamp_ambient);
+   glLightfv(GL_LIGHT0, GL_DIFFUSE, lamp_colour);
+   glLightfv(GL_LIGHT0, GL_SPECULAR, lamp_colour);
+   glLightfv(GL_LIGHT0, GL_POSITION, lamp_dir);
+   glLightModelfv(GL_LIGHT_MODEL_AMBIENT, scene_ambient);
+   glLightModelfv(GL_LIGHT_MODEL_LOCAL_VIEWER, infinite_viewer);
    glEnable(GL_LIGHTING);
    glEnable(GL_LIGHT0);
 }
 
-/*  Draw twelve spheres in 3 rows with 4 columns.
- *  The spheres in the first row have materials with no ambient reflection.
- *  The second row has materials with significant ambient reflection.
- *  The third row has materials with colored ambient reflection.
- */
+void ball(GLfloat x, GLfloat y, GLfloat *ambient, GLfloat *specular, GLfloat shine,
+          GLfloat *emission)
+{
+   glPushMatrix();
+   glTranslatef(x, y, 0.0);
+   glMaterialfv(GL_FRONT, GL_AMBIENT, ambient);
+   glMaterialfv(GL_FRONT, GL_DIFFUSE, clay);
+   glMaterialfv(GL_FRONT, GL_SPECULAR, specular);
+   glMaterialf(GL_FRONT, GL_SHININESS, shine);
+   glMaterialfv(GL_FRONT, GL_EMISSION, emission);
+   glutSolidSphere(1.2, 20, 20);
+   glPopMatrix();
+}
+
 void display(void)
 {
-   GLfloat no_mat[] = { 0.0, 0.0, 0.0, 1.0 };
-   GLfloat mat_ambient[] = { 0.7, 0.7, 0.7, 1.0 };
-   GLfloat mat_ambient_color[] = { 0.8, 0.8, 0.2, 1.0 };
-   GLfloat mat_diffuse[] = { 0.1, 0.5, 0.8, 1.0 };
-   GLfloat mat_specular[] = { 1.0, 1.0, 1.0, 1.0 };
-   GLfloat no_shininess[] = { 0.0 };
-   GLfloat low_shininess[] = { 5.0 };
-   GLfloat high_shininess[] = { 100.0 };
-   GLfloat mat_emission[] = {0.3, 0.2, 0.2, 0.0};
+   int row;
+   GLfloat y;
 
    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-
-   /*  mat_diffuse only; ambient no_mat  */
-   glPushMatrix();
-   glTranslatef (-3.75, 3.0, 0.0);
-   glMaterialfv(GL_FRONT, GL_AMBIENT, no_mat);
-   glMaterialfv(GL_FRONT, GL_DIFFUSE, mat_diffuse);
-   glMaterialfv(GL_FRONT, GL_SPECULAR, no_mat);
-   glMaterialfv(GL_FRONT, GL_SHININESS, no_shininess);
-   glMaterialfv(GL_FRONT, GL_EMISSION, no_mat);
-   glutSolidSphere(1.0, 16, 16);
-   glPopMatrix();
-
-   /*  diffuse and specular, low shininess; ambient no_mat  */
-   glPushMatrix();
-   glTranslatef (-1.25, 3.0, 0.0);
-   glMaterialfv(GL_FRONT, GL_AMBIENT, no_mat);
-   glMaterialfv(GL_FRONT, GL_DIFFUSE, mat_diffuse);
-   glMaterialfv(GL_FRONT, GL_SPECULAR, mat_specular);
-   glMaterialfv(GL_FRONT, GL_SHININESS, low_shininess);
-   glMaterialfv(GL_FRONT, GL_EMISSION, no_mat);
-   glutSolidSphere(1.0, 16, 16);
-   glPopMatrix();
-
-   /*  diffuse and specular, high shininess; ambient no_mat  */
-   glPushMatrix();
-   glTranslatef (1.25, 3.0, 0.0);
-   glMaterialfv(GL_FRONT, GL_AMBIENT, no_mat);
-   glMaterialfv(GL_FRONT, GL_DIFFUSE, mat_diffuse);
-   glMaterialfv(GL_FRONT, GL_SPECULAR, mat_specular);
-   glMaterialfv(GL_FRONT, GL_SHININESS, high_shininess);
-   glMaterialfv(GL_FRONT, GL_EMISSION, no_mat);
-   glutSolidSphere(1.0, 16, 16);
-   glPopMatrix();
-
-   /*  diffuse and emission; ambient no_mat  */
-   glPushMatrix();
-   glTranslatef (3.75, 3.0, 0.0);
-   glMaterialfv(GL_FRONT, GL_AMBIENT, no_mat);
-   glMaterialfv(GL_FRONT, GL_DIFFUSE, mat_diffuse);
-   glMaterialfv(GL_FRONT, GL_SPECULAR, no_mat);
-   glMaterialfv(GL_FRONT, GL_SHININESS, no_shininess);
-   glMaterialfv(GL_FRONT, GL_EMISSION, mat_emission);
-   glutSolidSphere(1.0, 16, 16);
-   glPopMatrix();
-
-   /*  mat_diffuse only; ambient mat_ambient  */
-   glPushMatrix();
-   glTranslatef (-3.75, 0.0, 0.0);
-   glMaterialfv(GL_FRONT, GL_AMBIENT, mat_ambient);
-   glMaterialfv(GL_FRONT, GL_DIFFUSE, mat_diffuse);
-   glMaterialfv(GL_FRONT, GL_SPECULAR, no_mat);
-   glMaterialfv(GL_FRONT, GL_SHININESS, no_shininess);
-   glMaterialfv(GL_FRONT, GL_EMISSION, no_mat);
-   glutSolidSphere(1.0, 16, 16);
-   glPopMatrix();
-
-   /*  diffuse and specular, low shininess; ambient mat_ambient  */
-   glPushMatrix();
-   glTranslatef (-1.25, 0.0, 0.0);
-   glMaterialfv(GL_FRONT, GL_AMBIENT, mat_ambient);
-   glMaterialfv(GL_FRONT, GL_DIFFUSE, mat_diffuse);
-   glMaterialfv(GL_FRONT, GL_SPECULAR, mat_specular);
-   glMaterialfv(GL_FRONT, GL_SHININESS, low_shininess);
-   glMaterialfv(GL_FRONT, GL_EMISSION, no_mat);
-   glutSolidSphere(1.0, 16, 16);
-   glPopMatrix();
-
-   /*  diffuse and specular, high shininess; ambient mat_ambient  */
-   glPushMatrix();
-   glTranslatef (1.25, 0.0, 0.0);
-   glMaterialfv(GL_FRONT, GL_AMBIENT, mat_ambient);
-   glMaterialfv(GL_FRONT, GL_DIFFUSE, mat_diffuse);
-   glMaterialfv(GL_FRONT, GL_SPECULAR, mat_specular);
-   glMaterialfv(GL_FRONT, GL_SHININESS, high_shininess);
-   glMaterialfv(GL_FRONT, GL_EMISSION, no_mat);
-   glutSolidSphere(1.0, 16, 16);
-   glPopMatrix();
-
-   /*  diffuse and emission; ambient mat_ambient  */
-   glPushMatrix();
-   glTranslatef (3.75, 0.0, 0.0);
-   glMaterialfv(GL_FRONT, GL_AMBIENT, mat_ambient);
-   glMaterialfv(GL_FRONT, GL_DIFFUSE, mat_diffuse);
-   glMaterialfv(GL_FRONT, GL_SPECULAR, no_mat);
-   glMaterialfv(GL_FRONT, GL_SHININESS, no_shininess);
-   glMaterialfv(GL_FRONT, GL_EMISSION, mat_emission);
-   glutSolidSphere(1.0, 16, 16);
-   glPopMatrix();
-
-   /*  mat_diffuse only; ambient mat_ambient_color  */
-   glPushMatrix();
-   glTranslatef (-3.75, -3.0, 0.0);
-   glMaterialfv(GL_FRONT, GL_AMBIENT, mat_ambient_color);
-   glMaterialfv(GL_FRONT, GL_DIFFUSE, mat_diffuse);
-   glMaterialfv(GL_FRONT, GL_SPECULAR, no_mat);
-   glMaterialfv(GL_FRONT, GL_SHININESS, no_shininess);
-   glMaterialfv(GL_FRONT, GL_EMISSION, no_mat);
-   glutSolidSphere(1.0, 16, 16);
-   glPopMatrix();
-
-   /*  diffuse and specular, low shininess; ambient mat_ambient_color  */
-   glPushMatrix();
-   glTranslatef (-1.25, -3.0, 0.0);
-   glMaterialfv(GL_FRONT, GL_AMBIENT, mat_ambient_color);
-   glMaterialfv(GL_FRONT, GL_DIFFUSE, mat_diffuse);
-   glMaterialfv(GL_FRONT, GL_SPECULAR, mat_specular);
-   glMaterialfv(GL_FRONT, GL_SHININESS, low_shininess);
-   glMaterialfv(GL_FRONT, GL_EMISSION, no_mat);
-   glutSolidSphere(1.0, 16, 16);
-   glPopMatrix();
-
-   /*  diffuse and specular, high shininess; ambient mat_ambient_color  */
-   glPushMatrix();
-   glTranslatef (1.25, -3.0, 0.0);
-   glMaterialfv(GL_FRONT, GL_AMBIENT, mat_ambient_color);
-   glMaterialfv(GL_FRONT, GL_DIFFUSE, mat_diffuse);
-   glMaterialfv(GL_FRONT, GL_SPECULAR, mat_specular);
-   glMaterialfv(GL_FRONT, GL_SHININESS, high_shininess);
-   glMaterialfv(GL_FRONT, GL_EMISSION, no_mat);
-   glutSolidSphere(1.0, 16, 16);
-   glPopMatrix();
-
-   /*  diffuse and emission; ambient mat_ambient_color  */
-   glPushMatrix();
-   glTranslatef (3.75, -3.0, 0.0);
-   glMaterialfv(GL_FRONT, GL_AMBIENT, mat_ambient_color);
-   glMaterialfv(GL_FRONT, GL_DIFFUSE, mat_diffuse);
-   glMaterialfv(GL_FRONT, GL_SPECULAR, no_mat);
-   glMaterialfv(GL_FRONT, GL_SHININESS, no_shininess);
-   glMaterialfv(GL_FRONT, GL_EMISSION, mat_emission);
-   glutSolidSphere(1.0, 16, 16);
-   glPopMatrix();
-
+   for (row = 0; row < 3; row++) {
+      y = 3.0 * (1 - row);
+      ball(-4.5, y, row_ambient[row], none, 0.0, none);
+      ball(-1.5, y, row_ambient[row], shine_colour, 12.0, none);
+      ball(1.5, y, row_ambient[row], shine_colour, 90.0, none);
+      ball(4.5, y, row_ambient[row], none, 0.0, glow);
+   }
    glFlush();
 }
 
 void reshape(int w, int h)
 {
+   GLfloat aspect = (GLfloat) w / (GLfloat) h;
+
    glViewport(0, 0, w, h);
    glMatrixMode(GL_PROJECTION);
    glLoadIdentity();
-   if (w <= (h * 2))
-      glOrtho (-6.0, 6.0, -3.0*((GLfloat)h*2)/(GLfloat)w,
-         3.0*((GLfloat)h*2)/(GLfloat)w, -10.0, 10.0);
+   if (aspect >= 2.0)
+      glOrtho(-4.0 * aspect, 4.0 * aspect, -4.0, 4.0, -10.0, 10.0);
    else
-      glOrtho (-6.0*(GLfloat)w/((GLfloat)h*2),
-         6.0*(GLfloat)w/((GLfloat)h*2), -3.0, 3.0, -10.0, 10.0);
+      glOrtho(-8.0, 8.0, -8.0 / aspect, 8.0 / aspect, -10.0, 10.0);
    glMatrixMode(GL_MODELVIEW);
    glLoadIdentity();
 }
 
-int main(int argc, char** argv)
+int main(int argc, char **argv)
 {
    glutInit(&argc, argv);
-   glutInitDisplayMode (GLUT_SINGLE | GLUT_RGB | GLUT_DEPTH);
-   glutInitWindowSize (600, 450);
-   glutCreateWindow(argv[0]);
+   glutInitDisplayMode(GLUT_SINGLE | GLUT_RGB | GLUT_DEPTH);
+   glutInitWindowSize(640, 400);
+   glutCreateWindow("material grid");
    init();
-   glutReshapeFunc(reshape);
    glutDisplayFunc(display);
+   glutReshapeFunc(reshape);
    glutMainLoop();
    return 0;
 }

@@ -1,44 +1,44 @@
-"""movelight.py: the OpenGL Programming Guide's movelight.c in PyOpenGL.
-
-The light is positioned after a modelling rotation (glRotated), so it moves
-with it; the eye (gluLookAt) does not. SPIN is where the mouse would have
-turned it to.
-"""
+"""movelight.py -- lightlab's own test program, the PyOpenGL twin of movelight.c: a
+point light carried round the y axis by glRotated after gluLookAt, with an unlit
+marker drawn where it sits and a sphere lit by it. ANGLE is fixed at 30 degrees (where
+a click would have turned it), so the light's eye-space position is
+(2 sin 30, 1.5, 2 cos 30 - 6, 1). Module-level GLUT calls, no main guard."""
 import sys
 
 from OpenGL.GL import *
 from OpenGL.GLU import *
 from OpenGL.GLUT import *
 
-spin = 30
+ANGLE = 30
+LAMP_AT = (0.0, 1.5, 2.0, 1.0)
 
 
 def init():
-    glClearColor(0.0, 0.0, 0.0, 0.0)
+    glClearColor(0.0, 0.0, 0.0, 1.0)
     glShadeModel(GL_SMOOTH)
-    glEnable(GL_LIGHTING)
-    glEnable(GL_LIGHT0)
     glEnable(GL_DEPTH_TEST)
+    glEnable(GL_LIGHT0)
+    glEnable(GL_LIGHTING)
+
+
+def place_lamp():
+    glRotated(ANGLE, 0.0, 1.0, 0.0)
+    glLightfv(GL_LIGHT0, GL_POSITION, LAMP_AT)
+    glTranslated(LAMP_AT[0], LAMP_AT[1], LAMP_AT[2])
+    glDisable(GL_LIGHTING)
+    glColor3f(1.0, 0.9, 0.2)
+    glutWireSphere(0.08, 8, 6)
+    glEnable(GL_LIGHTING)
 
 
 def display():
-    position = (0.0, 0.0, 1.5, 1.0)
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT)
     glPushMatrix()
-    gluLookAt(0.0, 0.0, 5.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0)
-
+    gluLookAt(0.0, 0.0, 6.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0)
     glPushMatrix()
-    glRotated(spin, 1.0, 0.0, 0.0)
-    glLightfv(GL_LIGHT0, GL_POSITION, position)
-
-    glTranslated(0.0, 0.0, 1.5)
-    glDisable(GL_LIGHTING)
-    glColor3f(0.0, 1.0, 1.0)
-    glutWireCube(0.1)
-    glEnable(GL_LIGHTING)
+    place_lamp()
     glPopMatrix()
-
-    glutSolidTorus(0.275, 0.85, 8, 15)
+    glutSolidSphere(1.0, 24, 16)
     glPopMatrix()
     glFlush()
 
@@ -47,25 +47,24 @@ def reshape(w, h):
     glViewport(0, 0, w, h)
     glMatrixMode(GL_PROJECTION)
     glLoadIdentity()
-    gluPerspective(40.0, w / h, 1.0, 20.0)
+    gluPerspective(45.0, w / h, 0.5, 25.0)
     glMatrixMode(GL_MODELVIEW)
     glLoadIdentity()
 
 
-def mouse(button, state, x, y):
-    global spin
-    if button == GLUT_LEFT_BUTTON and state == GLUT_DOWN:
-        spin = (spin + 30) % 360
+def on_click(button, state, x, y):
+    global ANGLE
+    if state == GLUT_DOWN:
+        ANGLE = (ANGLE + (15 if button == GLUT_LEFT_BUTTON else 345)) % 360
         glutPostRedisplay()
 
 
 glutInit(sys.argv)
 glutInitDisplayMode(GLUT_SINGLE | GLUT_RGB | GLUT_DEPTH)
-glutInitWindowSize(500, 500)
-glutInitWindowPosition(100, 100)
-glutCreateWindow(b"movelight")
+glutInitWindowSize(512, 384)
+glutCreateWindow(b"orbiting light")
 init()
-glutDisplayFunc(display)
 glutReshapeFunc(reshape)
-glutMouseFunc(mouse)
+glutDisplayFunc(display)
+glutMouseFunc(on_click)
 glutMainLoop()
