@@ -271,3 +271,15 @@ def test_macros_ternaries_and_includes():
     assert r.python and r.state.lights[0].spot_exponent == 6.0
     with pytest.raises(CodeError, match="line 1: #define X"):
         read_code("#define X \"abc\nglFlush();\n")
+
+
+def test_python_floor_division_is_an_operator_not_a_comment():
+    """In pasted Python `//` divides (C reads it as a comment): 7 // 2 = 3, -7 // 2 = -4."""
+    r = read_code("import OpenGL.GL\n"
+                  "k = 7 // 2\n"
+                  "glLightf(GL_LIGHT0, GL_SPOT_EXPONENT, k * 10)\n"
+                  "glLightf(GL_LIGHT0, GL_SPOT_CUTOFF, -7 // 2 + 34)\n")
+    assert r.state.lights[0].spot_exponent == 30.0
+    assert r.state.lights[0].spot_cutoff == 30.0
+    c = read_code("glLightf(GL_LIGHT0, GL_SPOT_EXPONENT, 7); // 7 // 2 stays a comment in C\n")
+    assert c.state.lights[0].spot_exponent == 7.0

@@ -66,8 +66,9 @@ def check_text(text):
             raise CodeError(k, ln[:60], f"line is longer than {MAX_LINE:,} characters")
 
 
-def tokenize(text):
-    """[Token] of `text`; CodeError on anything unreadable (see the module docstring)."""
+def tokenize(text, python=False):
+    """[Token] of `text`; CodeError on anything unreadable (see the module docstring).
+    In Python `//` is floor division, not a comment (`#` comments in both languages)."""
     check_text(text)
     lines = text.split("\n")
     out, depth, i, n = [], 0, 0, len(text)
@@ -104,7 +105,7 @@ def tokenize(text):
             line += text.count("\n", i, j)
             i = j + 2
             continue
-        if text.startswith("//", i) or ch == "#":
+        if (text.startswith("//", i) and not python) or ch == "#":
             j = text.find("\n", i)
             i = n if j < 0 else j
             continue

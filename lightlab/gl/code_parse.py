@@ -49,8 +49,8 @@ class Parser:
 
     def __init__(self, text: str):
         self.lines = text.split("\n")
-        self.toks = tokenize(text)
         self.py = detect_python(text)
+        self.toks = tokenize(text, python=self.py)
         self.i = 0
         if not self.py:
             self.toks = expand_macros(self.toks, c_macros(text, self.lines))
