@@ -207,12 +207,19 @@ def test_python_code_runs_against_lightlab_gl():
     ("glEnable(GL_LIGHTING);\nglLightf(GL_LIGHT0, GL_SPOT_CUTOFF, 95.0);", "line 2"),
     ("glEnable(GL_LIGHTING);\n\nos.system('x')", "line 3"),
     ("glLightfv(GL_LIGHT0, GL_POSITION, (1, 2, 3, 1))\nglLightf(GL_LIGHT0)", "line 2"),
-    ("glLightfv(GL_LIGHT0, GL_POSITION, (1, 2, 3))", "needs 4 values"),
     ("", "paste"),
 ])
 def test_bad_code_names_the_line_and_changes_nothing(text, where):
     out = codeview.apply_code(SCENE, text)
     assert not out.ok and where in out.message and out.scene is SCENE
+
+
+def test_a_short_array_is_read_as_gl_reads_it_with_a_warning_naming_the_line():
+    """GL reads 4 values from a 3-value array (undefined memory past it; Mesa gives 0): the
+    code view pads with 0 -- a directional light -- and says so, naming the line."""
+    out = codeview.apply_code(SCENE, "glEnable(GL_LIGHTING);\nglLightfv(GL_LIGHT0, GL_POSITION, (1, 2, 3))")
+    assert out.ok and "warning, line 2" in out.message and "given 3 values, GL reads 4" in out.message
+    assert out.scene.state.lights[0].position[3] == 0.0
 
 
 def test_gl_errors_name_their_line():
