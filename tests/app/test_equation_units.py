@@ -217,7 +217,7 @@ def test_bad_code_names_the_line_and_changes_nothing(text, where):
 def test_a_short_array_is_read_as_gl_reads_it_with_a_warning_naming_the_line():
     """GL reads 4 values from a 3-value array (undefined memory past it; Mesa gives 0): the
     code view pads with 0 -- a directional light -- and says so, naming the line."""
-    out = codeview.apply_code(SCENE, "glEnable(GL_LIGHTING);\nglLightfv(GL_LIGHT0, GL_POSITION, (1, 2, 3))")
+    out = codeview.apply_code(SCENE, "glEnable(GL_LIGHTING)\nglLightfv(GL_LIGHT0, GL_POSITION, (1, 2, 3))")
     assert out.ok and "warning, line 2" in out.message and "given 3 values, GL reads 4" in out.message
     assert out.scene.state.lights[0].position[3] == 0.0
 
