@@ -1,21 +1,23 @@
-"""`lightlab bench --classroom`: many students at once against `lightlab serve --classroom`.
+"""`lightlab bench --classroom`: a class at once against `lightlab serve --classroom`.
 
-Starts the classroom launcher on 127.0.0.1, opens `--sessions` (default 10) pages in
-one headless Chromium (Debian's /usr/bin/chromium driven by the playwright package;
-each page its own browser context, so its own session and process), then every page
-moves sliders for `--seconds` (default 60) at once: set a slider's trame state, wait
-for the next view image, pause 50-250 ms, again. Reports:
+Starts the classroom launcher on 127.0.0.1 and drives `--sessions` (default 30) simulated
+students through the real protocol (lightlab/bench/student.py: the launch POST, the
+websocket, wslink's hello with the session's secret, trame state updates, the server's
+state pushes), plus one real headless Chromium page for the end-to-end figure. All open
+at once; then each changes a slider `--rate` times a second (default 2) for `--seconds`
+(default 60) and waits for the colours that answer it. Reports:
 
-- slider-to-image latency over all pages (p50, p95, max), as in `bench --ui`: from the
-  input to the `load` event of the next view image, both by performance.now();
-- errors: page errors, console errors, inputs whose image never came (10 s), session
-  processes that died, launcher health failures;
-- memory per session process after the run: RSS, PSS (shared pages split between
-  the processes sharing them: the honest per-session figure) and USS (private);
-- session start: from opening the page to its first image, all pages at once.
+- change -> colours at the client (p50, p95, max): from sending the state update to
+  the colour push arriving; updates lost: no colours within LOST_S;
+- server CPU per change: each session process's CPU time (/proc) over the run divided by
+  its changes (everything the session did: colours, code view, status line, heartbeats);
+- colour bytes per push; memory per session process (RSS, PSS, USS);
+- session start when all open at once (launch POST -> first colours in hand), for
+  the N of the run and for 10 on a fresh launcher;
+- the browser's change -> colours arrived and -> drawn (two animation frames later).
 
-The helpers here (start a launcher, open a session page, find its process, read its
-memory) are also used by tests/classroom.
+The helpers here (start a launcher, find a session's process, read its memory) are also
+used by tests/classroom.
 """
 from __future__ import annotations
 
@@ -32,8 +34,9 @@ import urllib.request
 import numpy as np
 
 from lightlab.bench.browser import chromium_path, launch
-SLIDERS = (("l0_diffuse_1", 0.2, 0.9), ("l0_diffuse_0", 0.2, 0.9), ("lm_ambient_2", 0.0, 0.6),
-           ("front_shininess", 5.0, 100.0), ("l0_pos_0", -2.0, 2.0), ("scale_1", 0.6, 1.8))
+# sliders that always move the default scene's colours (a change must be answered)
+SLIDERS = (("l0_diffuse_1", 0.2, 0.9), ("l0_diffuse_0", 0.2, 0.9), ("l0_diffuse_2", 0.2, 0.9),
+           ("lm_ambient_0", 0.0, 0.6), ("lm_ambient_1", 0.0, 0.6), ("lm_ambient_2", 0.0, 0.6))
 from lightlab.bench.browser import VIEW_READY_JS as IMAGE_JS  # noqa: E402
 START_TIMEOUT_S = 300
 HOOK_JS = """() => {
@@ -183,127 +186,236 @@ def session_scene(info) -> dict:
 
 
 # ---- the bench ----------------------------------------------------------------------
-async def _student(page, seconds, seed, out, errors):
-    rng = random.Random(seed)
-    await page.evaluate(HOOK_JS)
+LOST_S = 10.0          # a change whose colours have not come after this is lost
+BROWSER_JS = """() => {
+  if (window.__input) return;
+  window.__input = (key, v) => { const t = performance.now(); window.trame.state.set(key, v); return t; };
+}"""
+
+
+def _next_value(rng, key, lo, hi, last):
+    """A value of the slider at least 10 % of its range away from the last one (so the
+    colours do change)."""
+    while True:
+        v = round(lo + (hi - lo) * rng.random(), 3)
+        if last is None or abs(v - last) > 0.1 * (hi - lo):
+            return v
+
+
+async def _simulated(student, seconds, rate, seed, out):
+    """One simulated student for `seconds`: a slider change every 1/rate s (or as soon as
+    the last one's colours came, if later), timed to the colour push that answers it."""
+    import asyncio
+    rng, last = random.Random(seed), {}
     t_end = time.monotonic() + seconds
-    k = 0
+    due = time.monotonic() + rng.random() / rate       # students not in lockstep
+    while True:
+        await asyncio.sleep(max(0.0, due - time.monotonic()))
+        if time.monotonic() >= t_end:
+            break
+        key, lo, hi = SLIDERS[rng.randrange(len(SLIDERS))]
+        last[key] = v = _next_value(rng, key, lo, hi, last.get(key))
+        rev, t_in = student.colors_rev, time.monotonic()
+        await student.set_state(**{key: v})
+        got = await student.wait_colors(rev, LOST_S)
+        if got is None:
+            out["lost"].append(f"{student.name}: no colours {LOST_S:g} s after {key} = {v}")
+        else:
+            out["ms"].append(1e3 * (got[0] - t_in))
+        out["changes"][student.name] = out["changes"].get(student.name, 0) + 1
+        due = max(due + 1.0 / rate, time.monotonic())
+
+
+async def _browser_student(page, seconds, rate, seed, out):
+    """The real browser: change -> colours arrived (server + network) -> drawn (two
+    animation frames later), by performance.now()."""
+    rng, last = random.Random(seed), {}
+    await page.evaluate(BROWSER_JS)
+    t_end = time.monotonic() + seconds
     while time.monotonic() < t_end:
         key, lo, hi = SLIDERS[rng.randrange(len(SLIDERS))]
-        value = round(lo + (hi - lo) * rng.random(), 3)
-        n = await page.evaluate("() => window.__frames.length")
-        t_in = await page.evaluate(f"() => window.__input('{key}', {value})")
+        last[key] = v = _next_value(rng, key, lo, hi, last.get(key))
+        n = await page.evaluate("() => window.lightlabView.drawn.length")
+        t0 = time.monotonic()
+        t_in = await page.evaluate(f"() => window.__input('{key}', {v})")
         try:
-            await page.wait_for_function(f"() => window.__frames.length > {n}", timeout=10000)
+            await page.wait_for_function(f"() => window.lightlabView.drawn.length > {n}",
+                                         timeout=LOST_S * 1000)
         except Exception:
-            errors.append(f"no image 10 s after {key} = {value}")
+            out["lost"].append(f"browser: no colours drawn {LOST_S:g} s after {key} = {v}")
             continue
-        frames = await page.evaluate("() => window.__frames")
-        after = [f for f in frames[n:] if f >= t_in]
-        if after:
-            out.append(after[0] - t_in)
-        k += 1
-        await page.wait_for_timeout(rng.randint(50, 250))
-    return k
+        arr, drawn = await page.evaluate(
+            f"() => [window.lightlabView.arrivals.slice({n}), window.lightlabView.drawn.slice({n})]")
+        a = [t for _r, t in arr if t >= t_in]
+        d = [t for _r, t in drawn if t >= t_in]
+        if a and d:
+            out["arrive_ms"].append(a[0] - t_in)
+            out["drawn_ms"].append(d[0] - t_in)
+        await page.wait_for_timeout(max(0.0, 1e3 * (t0 + 1.0 / rate - time.monotonic())))
 
 
-async def _bench(n_sessions, seconds, extra, progress):
+async def _open_all(launcher, n, name="s"):
+    """n simulated students opening the page at the same moment; (students, start
+    seconds: POST -> colours in hand, errors)."""
     import asyncio
 
-    from playwright.async_api import async_playwright
-    launcher = start_classroom("--max-sessions", n_sessions, "--idle-timeout", 600, *extra)
-    report = {"sessions": n_sessions, "seconds": seconds, "errors": []}
-    errors = report["errors"]
-    try:
-        async with async_playwright() as p:
-            browser = await launch(p)
-            pages = []
-            for i in range(n_sessions):
-                ctx = await browser.new_context(viewport={"width": 1100, "height": 760})
-                pg = await ctx.new_page()
-                pg.set_default_timeout(30000)
-                pg.on("pageerror", lambda e, i=i: errors.append(f"page {i}: {e}"))
-                pg.on("console", lambda m, i=i: m.type == "error" and errors.append(
-                    f"page {i} console: {m.text[:200]}"))
-                pages.append(pg)
-            t0 = time.monotonic()
-            starts = [None] * n_sessions
+    from lightlab.bench.student import Student
+    studs = [Student(f"{name}{i}") for i in range(n)]
+    res = await asyncio.gather(*(s.open(launcher.url, timeout=START_TIMEOUT_S) for s in studs),
+                               return_exceptions=True)
+    ok, errors = [], []
+    for s, r in zip(studs, res):
+        if isinstance(r, BaseException):
+            errors.append(f"{s.name}: did not open: {type(r).__name__}: {str(r)[:200]}")
+            await s.close()
+        else:
+            ok.append(s)
+    return ok, [s.opened["colours"] for s in ok], errors
 
-            async def open_one(i):
-                await pages[i].goto(launcher.url)
-                try:
-                    await pages[i].wait_for_function(IMAGE_JS, timeout=START_TIMEOUT_S * 1000)
-                    starts[i] = time.monotonic() - t0
-                except Exception:
-                    text = await pages[i].evaluate("() => document.body.innerText.slice(0, 300)")
-                    errors.append(f"page {i}: no image after {START_TIMEOUT_S} s: {text!r}")
-            await asyncio.gather(*(open_one(i) for i in range(n_sessions)))
-            ok = [i for i in range(n_sessions) if starts[i] is not None]
-            pages = [pages[i] for i in ok]
-            starts = [starts[i] for i in ok] or [float("nan")]
-            report["start_s"] = {"first": min(starts), "last": max(starts),
-                                 "median": float(np.median(starts))}
+
+def _starts(times) -> dict:
+    t = times or [float("nan")]
+    return {"n": len(times), "first": float(min(t)), "median": float(np.median(t)),
+            "last": float(max(t))}
+
+
+def _port(student) -> int:
+    return int(student.session["ws"].rsplit(":", 1)[1].split("/")[0])
+
+
+async def _start_only(n, extra):
+    """Start times alone: n students open at once on a fresh launcher, then leave."""
+    launcher = start_classroom("--max-sessions", n, "--idle-timeout", 600, *extra)
+    try:
+        studs, times, errors = await _open_all(launcher, n, "t")
+        for s in studs:
+            await s.close()
+        return {"at_once": n, **_starts(times), "errors": errors}
+    finally:
+        launcher.stop()
+
+
+async def _bench(n_sessions, seconds, rate, extra, progress, browser=True, start_also=(10,)):
+    import asyncio
+
+    from lightlab.bench.student import proc_cpu_s
+    report = {"sessions": n_sessions, "seconds": seconds, "rate": rate, "errors": [],
+              "starts": []}
+    errors = report["errors"]
+    for k in start_also:
+        if k and k != n_sessions:
+            s = await _start_only(k, extra)
+            report["starts"].append(s)
+            errors += s["errors"]
             if progress:
-                print(f"{n_sessions} sessions up: first image after {min(starts):.1f} s, "
-                      f"last after {max(starts):.1f} s", file=sys.stderr, flush=True)
-            infos = [_session(await pg.evaluate(SESSION_JS)) for pg in pages]
-            pids = [session_pid(launcher, info["port"]) for info in infos]
-            report["memory_idle"] = [memory_mb(pid) for pid in pids if pid]
-            await asyncio.sleep(2.0)
-            lat = []
-            per = []
-            t1 = time.monotonic()
-            counts = await asyncio.gather(*(_student(pg, seconds, 1000 + i, lat, errors)
-                                            for i, pg in enumerate(pages)))
-            report["wall_s"] = time.monotonic() - t1
-            per = list(counts)
-            report["memory"] = [memory_mb(pid) for pid in pids if pid and os.path.exists(f"/proc/{pid}")]
-            dead = [pid for pid in pids if not pid or not os.path.exists(f"/proc/{pid}")]
-            if dead:
-                errors.append(f"session processes gone: {dead}")
-            try:
-                h = launcher.health()
-                if h["sessions"] != n_sessions:
-                    errors.append(f"launcher reports {h['sessions']} sessions, not {n_sessions}")
-            except OSError as e:
-                errors.append(f"launcher health: {e}")
-            for info in infos:
-                try:
-                    json.loads(session_get(info, "lightlab/health"))
-                except OSError as e:
-                    errors.append(f"session {info['port']} health: {e}")
-            await browser.close()
-        arr = np.array(lat) if lat else np.array([np.nan])
-        report.update({"changes": int(sum(per)), "changes_per_session": per,
-                       "p50_ms": float(np.percentile(arr, 50)), "p95_ms": float(np.percentile(arr, 95)),
-                       "max_ms": float(np.max(arr)), "latencies_ms": [float(x) for x in lat]})
+                print(f"{k} sessions opened at once: colours after {s['first']:.1f} s (first), "
+                      f"{s['last']:.1f} s (last)", file=sys.stderr, flush=True)
+    launcher = start_classroom("--max-sessions", n_sessions + 1, "--idle-timeout", 600, *extra)
+    try:
+        studs, times, errs = await _open_all(launcher, n_sessions)
+        errors += errs
+        report["starts"].append({"at_once": n_sessions, **_starts(times)})
+        if progress:
+            print(f"{n_sessions} sessions opened at once: colours after {min(times or [0]):.1f} s "
+                  f"(first), {max(times or [0]):.1f} s (last)", file=sys.stderr, flush=True)
+        pids = [session_pid(launcher, _port(s)) for s in studs]
+        report["memory_idle"] = [memory_mb(p) for p in pids if p]
+        out = {"ms": [], "lost": [], "changes": {}, "arrive_ms": [], "drawn_ms": []}
+        pw = page = None
+        if browser:
+            from playwright.async_api import async_playwright
+
+            from lightlab.bench.browser import launch
+            pw = await async_playwright().start()
+            b = await launch(pw)
+            page = await (await b.new_context(viewport={"width": 1100, "height": 760})).new_page()
+            page.on("pageerror", lambda e: errors.append(f"browser page: {e}"))
+            t = time.monotonic()
+            await page.goto(launcher.url)
+            await page.wait_for_function(IMAGE_JS, timeout=START_TIMEOUT_S * 1000)
+            report["browser_start_s"] = time.monotonic() - t
+        await asyncio.sleep(1.0)
+        cpu0 = [proc_cpu_s(p) if p else None for p in pids]
+        t1 = time.monotonic()
+        jobs = [_simulated(s, seconds, rate, 1000 + i, out) for i, s in enumerate(studs)]
+        if page is not None:
+            jobs.append(_browser_student(page, seconds, rate, 999, out))
+        await asyncio.gather(*jobs)
+        await asyncio.sleep(0.5)
+        report["wall_s"] = time.monotonic() - t1
+        cpu = []
+        for s, p, c0 in zip(studs, pids, cpu0):
+            n = out["changes"].get(s.name, 0)
+            if p and c0 is not None and os.path.exists(f"/proc/{p}") and n:
+                cpu.append(1e3 * (proc_cpu_s(p) - c0) / n)
+        report["memory"] = [memory_mb(p) for p in pids if p and os.path.exists(f"/proc/{p}")]
+        dead = [p for p in pids if not p or not os.path.exists(f"/proc/{p}")]
+        if dead:
+            errors.append(f"session processes gone: {dead}")
+        pushes = [b for s in studs for (_t, _k, b) in s.pushes if b]
+        report.update({
+            "changes": int(sum(out["changes"].values())),
+            "changes_per_session": [out["changes"].get(s.name, 0) for s in studs],
+            "lost": out["lost"], "cpu_ms_per_change": cpu,
+            "colour_bytes_per_push": float(np.mean(pushes)) if pushes else float("nan"),
+            "latencies_ms": [float(x) for x in out["ms"]],
+            "browser_arrive_ms": out["arrive_ms"], "browser_drawn_ms": out["drawn_ms"]})
+        try:
+            h = launcher.health()
+            want = n_sessions + (1 if browser else 0)
+            if h["sessions"] != want:
+                errors.append(f"launcher reports {h['sessions']} sessions, not {want}")
+        except OSError as e:
+            errors.append(f"launcher health: {e}")
         report["launcher_mb"] = memory_mb(launcher.proc.pid)
+        for s in studs:
+            await s.close()
+        if pw is not None:
+            await pw.stop()
     finally:
         launcher.stop()
     return report
 
 
+def _pct(xs, q):
+    return float(np.percentile(xs, q)) if len(xs) else float("nan")
+
+
 def summary_lines(r) -> list:
-    mem = r.get("memory") or [{"rss_mb": np.nan, "pss_mb": np.nan, "uss_mb": np.nan}]
-    m = {k: float(np.mean([x[k] for x in mem])) for k in ("rss_mb", "pss_mb", "uss_mb")}
+    nan = {"rss_mb": np.nan, "pss_mb": np.nan, "uss_mb": np.nan}
+    mem = r.get("memory") or [nan]
+    m = {k: float(np.mean([x[k] for x in mem])) for k in nan}
     mi = r.get("memory_idle") or mem
-    i = {k: float(np.mean([x[k] for x in mi])) for k in ("rss_mb", "pss_mb", "uss_mb")}
-    return [
-        f"{r['sessions']} concurrent sessions, each moving sliders for {r['seconds']:g} s "
-        f"(default scene: teapot, 3 lights, server-side rendering), "
-        f"{r['changes']} slider changes in all",
-        f"slider -> new image: p50 {r['p50_ms']:.0f} ms   p95 {r['p95_ms']:.0f} ms   "
-        f"max {r['max_ms']:.0f} ms",
-        f"errors: {len(r['errors'])}" + ("" if not r["errors"] else ": " + "; ".join(r["errors"][:5])),
-        f"memory per session process after the run (mean of {len(mem)}): RSS {m['rss_mb']:.0f} MiB, "
-        f"PSS {m['pss_mb']:.0f} MiB, private (USS) {m['uss_mb']:.0f} MiB",
-        f"memory per session just after start: RSS {i['rss_mb']:.0f} MiB, PSS {i['pss_mb']:.0f} MiB, "
-        f"USS {i['uss_mb']:.0f} MiB",
+    i = {k: float(np.mean([x[k] for x in mi])) for k in nan}
+    lat, cpu = r["latencies_ms"], r["cpu_ms_per_change"]
+    lines = [
+        f"{r['sessions']} simulated students (the page's websocket protocol, no browser) on "
+        f"`serve --classroom`, default scene (teapot, browser-drawn), each changing a slider "
+        f"{r['rate']:g}/s for {r['seconds']:g} s: {r['changes']} changes in all",
+        f"change -> colours at the client: p50 {_pct(lat, 50):.0f} ms   p95 {_pct(lat, 95):.0f} ms"
+        f"   max {_pct(lat, 100):.0f} ms",
+        f"updates lost (no colours within {LOST_S:g} s): {len(r['lost'])}",
+        f"server CPU per change (session process CPU from /proc over the run / its changes): "
+        f"median {_pct(cpu, 50):.1f} ms, max {_pct(cpu, 100):.1f} ms",
+        f"colour bytes per colour push (front + back as sent): {r['colour_bytes_per_push']:,.0f}",
+        f"memory per session after the run (mean of {len(mem)}): RSS {m['rss_mb']:.0f} MiB, "
+        f"PSS {m['pss_mb']:.0f} MiB, private (USS) {m['uss_mb']:.0f} MiB "
+        f"(just after start: USS {i['uss_mb']:.0f} MiB)",
         f"launcher process: RSS {r['launcher_mb']['rss_mb']:.0f} MiB",
-        f"session start, all {r['sessions']} pages opened at once: first image after "
-        f"{r['start_s']['first']:.1f} s, median {r['start_s']['median']:.1f} s, "
-        f"last {r['start_s']['last']:.1f} s",
     ]
+    for s in r["starts"]:
+        lines.append(f"session start, {s['at_once']} opened at once (launch POST -> first colours "
+                     f"at the client): first {s['first']:.1f} s, median {s['median']:.1f} s, "
+                     f"last {s['last']:.1f} s")
+    if r.get("browser_drawn_ms"):
+        a, d = r["browser_arrive_ms"], r["browser_drawn_ms"]
+        lines.append(f"one real headless Chromium among them (SwiftShader WebGL): change -> colours "
+                     f"arrived p50 {_pct(a, 50):.0f} / p95 {_pct(a, 95):.0f} ms, -> drawn p50 "
+                     f"{_pct(d, 50):.0f} / p95 {_pct(d, 95):.0f} ms ({len(d)} changes); its page "
+                     f"showed the view {r['browser_start_s']:.1f} s after opening")
+    lines.append(f"errors: {len(r['errors'])}" + ("" if not r["errors"] else ": "
+                                                   + "; ".join(r["errors"][:5])))
+    return lines
 
 
 def markdown(r, machine) -> str:
@@ -311,7 +423,8 @@ def markdown(r, machine) -> str:
     rows = "\n".join(f"| {i} | {c} | {x['rss_mb']:.0f} | {x['pss_mb']:.0f} | {x['uss_mb']:.0f} |"
                      for i, (c, x) in enumerate(zip(r["changes_per_session"], r.get("memory", []))))
     return (f"## Load bench: `{r['command']}`\n\n{r['date']}, {machine.get('cpu', '?')}, "
-            f"{machine.get('cpus', '?')} CPUs, Python {machine.get('python')}\n\n```\n"
+            f"{machine.get('cpus', '?')} CPUs, Python {machine.get('python')}. "
+            f"{r.get('load_note', '')}\n\n```\n"
             + "\n".join(lines) + "\n```\n\n| session | slider changes | RSS MiB | PSS MiB | USS MiB |\n"
             "|---|---|---|---|---|\n" + rows + "\n")
 
@@ -340,34 +453,50 @@ def write_markdown(path, text) -> None:
 def add_arguments(p) -> None:
     """--classroom and its knobs, for `lightlab bench`."""
     p.add_argument("--classroom", action="store_true",
-                   help="N concurrent browser sessions against `serve --classroom`: latency, "
-                        "errors, memory per session (--markdown docs/classroom.md)")
-    p.add_argument("--sessions", type=int, default=10, metavar="N",
-                   help="with --classroom: concurrent sessions (default 10)")
+                   help="N simulated students (the page's websocket protocol) and one real "
+                        "browser against `serve --classroom`: latency, lost updates, server CPU "
+                        "and memory per session, start times (--markdown docs/classroom.md)")
+    p.add_argument("--sessions", type=int, default=30, metavar="N",
+                   help="with --classroom: simulated students (default 30)")
     p.add_argument("--seconds", type=float, default=60.0, metavar="S",
-                   help="with --classroom: how long every session moves sliders (default 60)")
+                   help="with --classroom: how long every student moves sliders (default 60)")
+    p.add_argument("--rate", type=float, default=2.0, metavar="R",
+                   help="with --classroom: slider changes per second per student (default 2)")
+
+
+def _load_note() -> str:
+    try:
+        la = os.getloadavg()
+    except OSError:
+        return ""
+    return (f"Load average {la[0]:.1f} / {la[1]:.1f} / {la[2]:.1f} (1 / 5 / 15 min) when the "
+            "bench started: the machine's cores are shared with other work, so these figures "
+            "are on a loaded machine.")
 
 
 def run_classroom(args) -> int:
-    """`lightlab bench --classroom` (options: --sessions N, --seconds S, --json, --markdown)."""
+    """`lightlab bench --classroom` (options: --sessions N, --seconds S, --rate R, --json,
+    --markdown)."""
     import asyncio
 
     from lightlab.bench.run import machine_info
-    if chromium_path() is None:
-        print("lightlab bench --classroom needs chromium (apt-get install chromium)", file=sys.stderr)
-        return 2
+    browser = chromium_path() is not None
     try:
         import playwright  # noqa: F401
     except ImportError:
-        print('lightlab bench --classroom needs playwright: pip install "lightlab[test]"',
-              file=sys.stderr)
-        return 2
-    n = int(getattr(args, "sessions", None) or 10)
+        browser = False
+    if not browser:
+        print("lightlab bench --classroom: no chromium/playwright, so no real-browser figure "
+              '(apt-get install chromium; pip install "lightlab[test]")', file=sys.stderr)
+    n = int(getattr(args, "sessions", None) or 30)
     seconds = float(getattr(args, "seconds", None) or 60)
-    r = asyncio.run(_bench(n, seconds, [], progress=True))
-    r["command"] = "lightlab bench --classroom" + (f" --sessions {n}" if n != 10 else "") + \
-        (f" --seconds {seconds:g}" if seconds != 60 else "")
+    rate = float(getattr(args, "rate", None) or 2.0)
+    note = _load_note()
+    r = asyncio.run(_bench(n, seconds, rate, [], progress=True, browser=browser))
+    r["command"] = "lightlab bench --classroom" + (f" --sessions {n}" if n != 30 else "") + \
+        (f" --seconds {seconds:g}" if seconds != 60 else "") + (f" --rate {rate:g}" if rate != 2 else "")
     r["date"] = time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())
+    r["load_note"] = note
     machine = machine_info()
     r["machine"] = machine
     for line in summary_lines(r):
@@ -378,4 +507,4 @@ def run_classroom(args) -> int:
     md = getattr(args, "markdown", None)
     if md:
         write_markdown(md, markdown(r, machine))
-    return 0 if not r["errors"] else 1
+    return 0 if not (r["errors"] or r["lost"]) else 1
