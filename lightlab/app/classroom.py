@@ -34,6 +34,7 @@ import os
 import shutil
 import signal
 import socket
+import subprocess
 import sys
 import tempfile
 from pathlib import Path
@@ -134,8 +135,9 @@ def parse_ports(text, n, host):
             s.close()
 
 
-def session_command(args) -> list:
-    """The command line of one session; `${host}`, `${port}`, `${secret}` are the launcher's."""
+def session_command(args, fork_server=None) -> list:
+    """The command line of one session; `${host}`, `${port}`, `${secret}` are the launcher's.
+    `fork_server`: the socket of a lightlab.app.forkserver to fork the session from."""
     cmd = [sys.executable, "-m", "lightlab.app.session", "--host", "${host}", "--port", "${port}",
            "--secret", "${secret}", "--idle-timeout", f"{args.idle_timeout:g}",
            "--linger", str(args.linger), "--max-file-mb", f"{args.max_file_mb:g}"]
@@ -152,10 +154,20 @@ def session_command(args) -> list:
         cmd += ["--resolution", str(args.resolution)]
     if getattr(args, "server_render", False):
         cmd.append("--server-render")
+    if fork_server:
+        cmd += ["--fork-server", str(fork_server)]
     return cmd
 
 
-def launcher_config(args, ports, log_dir) -> dict:
+def fork_server_command(args, sock) -> list:
+    """The fork server's command line: a session's, never started on a port (forkserver.py)."""
+    cmd = [c.replace("${host}", args.host).replace("${port}", "0").replace("${secret}", "unused")
+           for c in session_command(args)]
+    cmd[2] = "lightlab.app.forkserver"
+    return cmd + ["--socket", str(sock)]
+
+
+def launcher_config(args, ports, log_dir, fork_server=None) -> dict:
     """The wslink launcher configuration (the same keys as its JSON file; see
     docs/classroom.md for the file a department would run with `python -m wslink.launcher`)."""
     return {
@@ -170,7 +182,8 @@ def launcher_config(args, ports, log_dir) -> dict:
         "sessionData": {},
         "resources": [{"host": args.host, "port_range": [p, p]} for p in ports],
         "properties": {},
-        "apps": {"lightlab": {"cmd": session_command(args), "ready_line": "lightlab session ready"}},
+        "apps": {"lightlab": {"cmd": session_command(args, fork_server),
+                              "ready_line": "lightlab session ready"}},
     }
 
 
@@ -202,11 +215,11 @@ class _LaunchRequest:
 
 
 class Classroom:
-    def __init__(self, args, ports, log_dir):
+    def __init__(self, args, ports, log_dir, fork_server=None):
         from wslink.backends.aiohttp.launcher import LauncherResource
         self.args, self.ports, self.log_dir = args, ports, Path(log_dir)
         self.max_sessions = len(ports)
-        self.config = launcher_config(args, ports, log_dir)
+        self.config = launcher_config(args, ports, log_dir, fork_server)
         self.launcher = LauncherResource(args, self.config)
         self.www, self.serve = client_files()
         self.index = index_html(self.www)
@@ -382,7 +395,14 @@ def run(args) -> int:
     log_dir = Path(tempfile.mkdtemp(prefix="lightlab-classroom-")) if own_logs else Path(args.log_dir)
     log_dir.mkdir(parents=True, exist_ok=True)
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
-    room = Classroom(args, ports, log_dir)
+    forker, sock_dir = None, None
+    if not getattr(args, "server_render", False):     # browser-drawn: no render window to fork
+        sock_dir = Path(tempfile.mkdtemp(prefix="lightlab-fork-"))
+        sock = sock_dir / "fork.sock"
+        with open(log_dir / "forkserver.log", "ab") as logf:
+            forker = subprocess.Popen(fork_server_command(args, sock), stdout=logf, stderr=logf,
+                                      stdin=subprocess.DEVNULL)
+    room = Classroom(args, ports, log_dir, sock if forker else None)
     try:
         asyncio.run(_serve(room, args))
     except KeyboardInterrupt:
@@ -392,6 +412,15 @@ def run(args) -> int:
         print(f"lightlab serve: {listen_error(e, args.host, args.port)}", file=sys.stderr)
         return 2
     finally:
+        if forker is not None:
+            forker.terminate()
+            try:
+                forker.wait(10)
+            except subprocess.TimeoutExpired:
+                forker.kill()
+            shutil.rmtree(sock_dir, ignore_errors=True)
+            if forker.returncode in (0, -signal.SIGTERM):
+                (log_dir / "forkserver.log").unlink(missing_ok=True)
         if own_logs:
             kept = [p for p in log_dir.glob("*.txt") if p.name != "proxy-mapping.txt"]
             if not kept:

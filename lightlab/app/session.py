@@ -69,12 +69,15 @@ def add_arguments(p):
     p.add_argument("--resolution", type=int, metavar="N")
     p.add_argument("--server-render", action="store_true")
     p.add_argument("--client-render", action="store_true", help=argparse.SUPPRESS)  # the default
+    p.add_argument("--fork-server", metavar="SOCKET",
+                   help="fork the session from this lightlab.app.forkserver (a faster start)")
     from lightlab.app import files
     files.add_arguments(p)
 
 
-def attach(server, secret: str, idle_timeout: float):
-    """Add the classroom behaviour (see the module docstring) to a make_server() server."""
+def attach(server, secret: str, idle_timeout: float, alive=None):
+    """Add the classroom behaviour (see the module docstring) to a make_server() server.
+    `alive()`: False once whoever started the session is gone (default: its parent)."""
     state, ctrl, lab = server.state, server.controller, server.lab
     clock = {"last": time.monotonic(), "scene_due": None, "ended": False,
              "view": lab.view.view_matrix().copy(), "ppid": os.getppid(),
@@ -136,7 +139,7 @@ def attach(server, secret: str, idle_timeout: float):
             elif idle_timeout > 0 and idle > idle_timeout:
                 await end(f"It was closed after {_duration(idle_timeout)} without input, to "
                           "free the server for others.")
-            elif os.getppid() != clock["ppid"]:
+            elif not (alive() if alive else os.getppid() == clock["ppid"]):
                 await end("The classroom server that started it has stopped.")
 
     @ctrl.add("on_server_ready")
@@ -202,7 +205,8 @@ def _duration(s: float) -> str:
     return f"{s / 60:g} minutes"
 
 
-def run(args) -> int:
+def build(args):
+    """The session's lab server (not started), or None after printing why."""
     from lightlab.app import files, serve
     logging.basicConfig(level=logging.WARNING, format="%(asctime)s %(levelname)s %(name)s: %(message)s")
     try:
@@ -210,10 +214,15 @@ def run(args) -> int:
         scene = serve.build_scene(args)
     except ValueError as e:
         print(f"lightlab session: {e}", file=sys.stderr, flush=True)
-        return 2
-    server = serve.make_server(scene, server_render=args.server_render,
-                               lessons=args.lessons_folder)
-    attach(server, args.secret, args.idle_timeout)
+        return None
+    return serve.make_server(scene, server_render=args.server_render,
+                             lessons=args.lessons_folder)
+
+
+def serve(server, args, alive=None) -> int:
+    """Add the classroom behaviour and run `server` on args.port until the session ends.
+    `alive()`: False once whoever started the session is gone (default: its parent)."""
+    attach(server, args.secret, args.idle_timeout, alive)
     argv, sys.argv = sys.argv, [sys.argv[0], "--authKey", args.secret, "--no-http"]
     try:
         server.start(host=args.host, port=args.port, open_browser=False,
@@ -224,12 +233,49 @@ def run(args) -> int:
     return 0
 
 
+def run(args) -> int:
+    server = build(args)
+    return 2 if server is None else serve(server, args)
+
+
+def stub(args):
+    """With --fork-server: have the fork server start this session and stay until it
+    ends (see forkserver.py); None if there is no fork server (run it here instead)."""
+    import signal
+    from lightlab.app import forkserver
+    got = forkserver.request(args.fork_server, args.host, args.port, args.secret)
+    if got is None:
+        return None
+    conn, pid = got
+
+    def pass_on(sig, _frame):
+        try:
+            os.kill(pid, sig)
+        except ProcessLookupError:
+            pass
+    for sig in (signal.SIGTERM, signal.SIGINT, signal.SIGHUP):
+        signal.signal(sig, pass_on)
+    while True:                             # until the session closes its end
+        try:
+            if not conn.recv(4096):
+                return 0
+        except InterruptedError:
+            continue
+        except OSError:
+            return 0
+
+
 def main(argv=None) -> int:
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     p = argparse.ArgumentParser(prog="python -m lightlab.app.session",
                                 description="one classroom session (started by the launcher)")
     add_arguments(p)
-    return run(p.parse_args(argv))
+    args = p.parse_args(argv)
+    if args.fork_server:
+        code = stub(args)
+        if code is not None:
+            return code
+    return run(args)
 
 
 if __name__ == "__main__":

@@ -141,7 +141,40 @@ def _cmdline(pid) -> bytes:
         return b""
 
 
+def listening_pid(port: int):
+    """The pid of the process listening on TCP `port` (from /proc/net/tcp* and the
+    processes' socket fds), or None."""
+    inodes = set()
+    for table in ("/proc/net/tcp", "/proc/net/tcp6"):
+        try:
+            with open(table) as f:
+                next(f)
+                for line in f:
+                    p = line.split()
+                    if p[3] == "0A" and int(p[1].rsplit(":", 1)[1], 16) == port:
+                        inodes.add(f"socket:[{p[9]}]")
+        except OSError:
+            continue
+    if not inodes:
+        return None
+    for name in os.listdir("/proc"):
+        if not name.isdigit():
+            continue
+        try:
+            for fd in os.listdir(f"/proc/{name}/fd"):
+                if os.readlink(f"/proc/{name}/fd/{fd}") in inodes:
+                    return int(name)
+        except OSError:
+            continue
+    return None
+
+
 def session_pid(launcher: Launcher, port: int):
+    """The session process serving `port`: the one listening on it (a session forked
+    from the fork server is not the launcher's child: its stub is)."""
+    pid = listening_pid(port)
+    if pid is not None:
+        return pid
     want = f"\0--port\0{port}\0".encode()
     for pid in launcher.sessions():
         if want in _cmdline(pid) + b"\0":

@@ -1,0 +1,156 @@
+"""Classroom sessions forked from a process that has already built the lab.
+
+A session spends seconds starting: importing trame, aiohttp and numpy and above all
+building the page's template (ui.build renders hundreds of widgets). Every session of
+one classroom starts from the same scene, so `lightlab serve --classroom` starts this
+process once: it builds one lab server (serve.make_server; browser-drawn, so no render
+window and no EGL), never starts it, and then forks a copy of it per student. The copy
+is a process of its own (own state, own memory after the fork, copy-on-write; a crash
+stays in it); it only has to bind its port and say it is ready.
+
+The launcher still starts and stops one process per session (wslink's ProcessManager,
+`--max-sessions`, the idle timeout and the Apache route are unchanged): that process is
+`python -m lightlab.app.session ... --fork-server SOCKET`, a stub that hands its
+stdout/stderr (the launcher's log file, where the ready line is looked for) and the
+session's port and secret to this server over a unix socket, gets the forked session's
+pid back and waits for it to end (a SIGTERM is passed on to it). The session in turn ends
+when its stub goes away (the connection closes). If this server is not there, the stub
+runs the session itself, as before.
+"""
+from __future__ import annotations
+
+import argparse
+import gc
+import json
+import os
+import signal
+import socket
+import sys
+
+MAX_REQUEST = 64 * 1024
+
+
+def serve_forever(path: str, server, session_args) -> None:
+    """Accept stub requests on unix socket `path`; fork `server` for each."""
+    listener = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+    try:
+        os.unlink(path)
+    except FileNotFoundError:
+        pass
+    listener.bind(path + ".tmp")
+    os.chmod(path + ".tmp", 0o600)
+    listener.listen(64)
+    os.replace(path + ".tmp", path)          # there once it accepts
+    launcher = os.getppid()
+    signal.signal(signal.SIGCHLD, _reap)
+    gc.collect()
+    gc.freeze()                             # the built lab stays shared after the forks
+    listener.settimeout(1.0)
+    while os.getppid() == launcher:
+        try:
+            conn, _ = listener.accept()
+        except (socket.timeout, InterruptedError):
+            continue
+        try:
+            conn.settimeout(10)
+            msg, fds, _flags, _addr = socket.recv_fds(conn, MAX_REQUEST, 3)
+            req = json.loads(msg)
+        except (OSError, ValueError) as e:
+            print(f"lightlab fork server: bad request: {e}", file=sys.stderr, flush=True)
+            conn.close()
+            continue
+        sys.stdout.flush()
+        sys.stderr.flush()
+        pid = os.fork()
+        if pid == 0:                                       # the session
+            listener.close()
+            signal.signal(signal.SIGCHLD, signal.SIG_DFL)
+            for i, fd in enumerate(fds[:3]):
+                os.dup2(fd, i)
+            for fd in fds:
+                os.close(fd)
+            conn.settimeout(None)
+            code = 1
+            try:
+                code = _session(server, session_args, req, conn)
+            finally:
+                sys.stdout.flush()
+                sys.stderr.flush()
+                os._exit(code)
+        for fd in fds:
+            os.close(fd)
+        try:
+            conn.sendall(json.dumps({"pid": pid}).encode())
+        except OSError:
+            pass
+        conn.close()
+    listener.close()
+    try:
+        os.unlink(path)
+    except OSError:
+        pass
+
+
+def _reap(*_):
+    try:
+        while os.waitpid(-1, os.WNOHANG)[0] > 0:
+            pass
+    except ChildProcessError:
+        pass
+
+
+def _session(server, args, req, conn) -> int:
+    from lightlab.app import session
+    args.host, args.port, args.secret = str(req["host"]), int(req["port"]), str(req["secret"])
+
+    def stub_alive() -> bool:
+        try:
+            return conn.recv(1, socket.MSG_PEEK | socket.MSG_DONTWAIT) != b""
+        except BlockingIOError:
+            return True
+        except OSError:
+            return False
+    return session.serve(server, args, alive=stub_alive)
+
+
+def request(path: str, host: str, port: int, secret: str, wait_s: float = 60.0):
+    """The stub's side: ask the fork server at `path` for a session on host:port; the
+    connected socket and the session's pid, or None if there is no fork server."""
+    import time
+    deadline = time.monotonic() + wait_s
+    while True:
+        s = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+        try:
+            s.connect(path)
+            break
+        except (FileNotFoundError, ConnectionRefusedError):
+            s.close()
+            if time.monotonic() > deadline:            # not up (yet): run it ourselves
+                return None
+            time.sleep(0.05)
+    body = json.dumps({"host": host, "port": port, "secret": secret}).encode()
+    socket.send_fds(s, [body], [0, 1, 2])
+    answer = s.recv(MAX_REQUEST)
+    if not answer:
+        s.close()
+        return None
+    return s, int(json.loads(answer)["pid"])
+
+
+def main(argv=None) -> int:
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+    from lightlab.app import serve, session
+    p = argparse.ArgumentParser(prog="python -m lightlab.app.forkserver")
+    p.add_argument("--socket", required=True)
+    session.add_arguments(p)
+    args = p.parse_args(argv)
+    server = session.build(args)
+    if server is None:
+        return 2
+    del serve
+    serve_forever(args.socket, server, args)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
