@@ -561,7 +561,8 @@ def _pan_and_measure(lab, img0):
         # server as a drag does: the camera's modified event)
         pg.evaluate("""() => { const c = window.lightlabView.view().activeCamera;
             const p = c.getPosition(), f = c.getFocalPoint();
-            c.set({position: [0.8, p[1], p[2]], focalPoint: [0.8, f[1], f[2]]}); }""")
+            c.set({position: [0.8, p[1], p[2]], focalPoint: [0.8, f[1], f[2]]});
+            window.lightlabView.view().render(); }""")
         cam1 = wait_camera_moved(served, cam1.to_dict())
     img1 = frame_changed(pg, img0)
     s1 = served.scene()

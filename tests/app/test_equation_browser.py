@@ -112,14 +112,6 @@ def wait_same(pg, want, timeout=10.0):
                          f"({100 * changed(want, now):.2f}% of pixels differ)")
 
 
-def as_drawn(pg, scene_dict):
-    """scene.json with the view angle the page draws with: a view narrower than tall widens
-    its vertical angle so the model stays framed (lightlab-view.js's fitAngle)."""
-    d = json.loads(json.dumps(scene_dict))
-    d["app"]["camera"]["view_angle"] = pg.evaluate("() => window.lightlabView.fitAngle()")
-    return d
-
-
 def eye_state(scene_dict):
     d = dict(scene_dict)
     d.pop("app")
@@ -160,12 +152,12 @@ def test_term_selector_changes_the_image_to_the_render_of_that_term(lab_page, se
     diffuse = settle(pg)
     pg.wait_for_function("() => document.querySelector('#term-note').innerText"
                          ".includes('light 0 · diffuse')")
-    scene_a = as_drawn(pg, served.scene())
+    scene_a = served.scene()
     setv(pg, "term", "light2.spot")
     wait_changed(pg, diffuse)
     spot = settle(pg)
     assert "0" in pg.locator("#term-legend").inner_text()       # the grey ramp's legend
-    scene_b = as_drawn(pg, served.scene())
+    scene_b = served.scene()
     size = (diffuse.shape[1], diffuse.shape[0])
     for img, scene, name in ((diffuse, scene_a, "light0.diffuse"), (spot, scene_b, "light2.spot")):
         ref = render_cli(tmp_path, scene, name, size)
@@ -209,7 +201,7 @@ def test_clicking_a_vertex_shows_the_cores_numbers_and_the_arrows(lab_page, serv
     from lightlab.app.probe_view import ARROW_COLORS
     pg = lab_page
     before = open_lab(pg, "probe", mesh="sphere")
-    scene = as_drawn(pg, served.scene())
+    scene = served.scene()
     mesh = meshes.builtin("sphere", scene["app"]["resolution"])
     size = (before.shape[1], before.shape[0])
     i, x, y, sc, v = _target_vertex(scene, mesh, size)

@@ -14,6 +14,12 @@ from lightlab.app.view import BACKGROUND
 from lightlab.bench.browser import changed_fraction, view_shot
 
 MARGIN = 4
+VIEW_JS = "document.querySelector('#lightlab-view canvas, #lightlab-view img')"
+SIZED_JS = f"""() => {{ const e = {VIEW_JS}; if (!e) return false;
+    const r = window.devicePixelRatio || 1;
+    const [w, h] = e.tagName === 'IMG' ? (e.complete ? [e.naturalWidth, e.naturalHeight] : [0, 0])
+                                       : [e.width / r, e.height / r];
+    return Math.abs(w - e.clientWidth) <= 1 && Math.abs(h - e.clientHeight) <= 1 }}"""
 
 
 @pytest.fixture(scope="module")
@@ -30,11 +36,9 @@ def page14(browser, served):
 
 
 def settled_view(pg, timeout=20.0):
-    """The view image once it has the view's size and stays the same for 0.6 s."""
-    pg.wait_for_function("() => { const i = document.querySelector('#lightlab-view img');"
-                         " return i && i.complete && Math.abs(i.naturalWidth - i.clientWidth) <= 1"
-                         " && Math.abs(i.naturalHeight - i.clientHeight) <= 1 }",
-                         timeout=timeout * 1000)
+    """The view (the browser-drawn canvas, or the server's image with --server-render) once
+    it has the view's size and stays the same for 0.6 s."""
+    pg.wait_for_function(SIZED_JS, timeout=timeout * 1000)
     t0, last, same = time.monotonic(), view_shot(pg), 0
     while time.monotonic() - t0 < timeout and same < 2:
         time.sleep(0.3)
@@ -73,7 +77,7 @@ def test_opening_the_equation_drawer_keeps_the_model_inside_the_view(page14):
     wide = settled_view(page14)
     w_closed = assert_inside(wide, "drawer closed")
     _drawer(page14, True)
-    page14.wait_for_function("w => document.querySelector('#lightlab-view img').clientWidth < w - 100",
+    page14.wait_for_function(f"w => {VIEW_JS}.clientWidth < w - 100",
                              arg=wide.shape[1])
     narrow = settled_view(page14)
     assert narrow.shape[1] < wide.shape[1] - 300          # the drawer narrowed the view
