@@ -21,7 +21,8 @@ import numpy as np
 
 import lightlab
 from lightlab.app.scene_model import Camera, look_at
-from lightlab.app.view import DIRECTIONAL_GIZMO_DISTANCE, Shading
+from lightlab.app.view import BACKGROUND, DIRECTIONAL_GIZMO_DISTANCE, Shading
+from lightlab.shading.flat import provoking_vertices
 
 ARROW_LENGTH, TIP_LENGTH, TIP_RADIUS, SHAFT_RADIUS = 0.5, 0.25, 0.08, 0.025   # as pv.Arrow
 ARROW_SIDES = 12
@@ -46,6 +47,8 @@ class BrowserView(Shading):
         self.two_side = False
         self.scale = (1.0, 1.0, 1.0)
         self.mesh_rev = 0
+        self.flat = False                      # glShadeModel(GL_FLAT): corners drawn unshared
+        self.background = tuple(BACKGROUND)
         self._gizmos_on = bool(gizmos)
         self.gizmos = [None] * lightlab.state.MAX_LIGHTS      # {"c": xyz, "rgb": rgb} | None
         self._camera = Camera()
@@ -63,16 +66,30 @@ class BrowserView(Shading):
 
     def mesh_payload(self) -> dict:
         """What the browser needs to draw the mesh: float32 points and the triangles as a
-        VTK cell array (3, i, j, k, ...) of uint32, little-endian bytes."""
+        VTK cell array (3, i, j, k, ...) of uint32, little-endian bytes. With GL_FLAT every
+        triangle gets its own three corners (points[triangles]), so that each can carry its
+        provoking vertex's colour (see drawn_colors)."""
         if self._payload is None:
             m = self.mesh
+            points = m.points[m.triangles.ravel()] if self.flat else m.points
+            corners = (np.arange(3 * m.n_triangles).reshape(-1, 3) if self.flat
+                       else m.triangles)
             cells = np.empty((m.n_triangles, 4), dtype="<u4")
             cells[:, 0] = 3
-            cells[:, 1:] = m.triangles
-            self._payload = {"rev": self.mesh_rev, "n_vertices": m.n_vertices,
-                             "points": np.ascontiguousarray(m.points, dtype="<f4").tobytes(),
+            cells[:, 1:] = corners
+            self._payload = {"rev": self.mesh_rev, "n_vertices": len(points),
+                             "points": np.ascontiguousarray(points, dtype="<f4").tobytes(),
                              "polys": cells.tobytes()}
         return self._payload
+
+    def drawn_colors(self, face: str) -> bytes:
+        """The uint8 RGB bytes the browser draws for `face` ("front"/"back"): the per-vertex
+        colours (smooth: Gouraud), or with GL_FLAT each triangle's three corners in the colour
+        of its provoking (last) vertex (lightlab.shading.flat), as fixed-function GL draws."""
+        c = self.front if face == "front" else self.back
+        if self.flat:
+            c = np.repeat(c[provoking_vertices(self.mesh.triangles)], 3, axis=0)
+        return c.tobytes()
 
     # ---- camera -----------------------------------------------------------------------
     def view_matrix(self) -> np.ndarray:
@@ -89,6 +106,13 @@ class BrowserView(Shading):
         v = self.view_matrix() if view is None else np.asarray(view, dtype=np.float64)
         timing, _res, two = self.shade_into(scene, v, self.front, self.back)
         self.two_side = two
+        flat = getattr(scene, "shade_model", "smooth") == "flat"
+        if flat != self.flat:                  # other corners: a new mesh for the browser
+            self.flat = flat
+            self.mesh_rev += 1
+            self._payload = None
+        bg = getattr(scene, "background", None)
+        self.background = tuple(float(c) for c in bg[:3]) if bg else tuple(BACKGROUND)
         self.scale = tuple(float(c) for c in scene.scale)
         t = time.perf_counter()
         self.update_gizmos(scene, v)

@@ -198,22 +198,23 @@ def make_server(scene, server_render=False, name="lightlab", lessons=None):
         """Browser-drawn: the mesh if new, the colour arrays that changed, the rest."""
         v = lab.view
         if sent["mesh"] != v.mesh_rev:            # with the colours of this moment
-            state.lab_mesh = {**v.mesh_payload(), "front": v.front.tobytes(),
-                              "back": v.back.tobytes()}
+            state.lab_mesh = {**v.mesh_payload(), "front": v.drawn_colors("front"),
+                              "back": v.drawn_colors("back")}
             sent["mesh"], sent["front"], sent["back"] = v.mesh_rev, None, None
         changed = False
-        f = v.front.tobytes()
+        f = v.drawn_colors("front")
         if f != sent["front"]:
             state.lab_front = sent["front"] = f
             changed = True
         if v.two_side:                            # the back colours are drawn only then
-            b = v.back.tobytes()
+            b = v.drawn_colors("back")
             if b != sent["back"]:
                 state.lab_back = sent["back"] = b
                 changed = True
         if changed:
             state.lab_colors_rev = (state.lab_colors_rev or 0) + 1
         state.lab_two_side = v.two_side
+        state.lab_background = list(v.background)
         state.lab_scale = list(v.scale)
         state.lab_gizmos = v.gizmos
         if sent["camera"] != lab.camera_rev:

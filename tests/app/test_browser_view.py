@@ -8,6 +8,8 @@ Thresholds:
 - the pixel under a visible sphere vertex (n·V > 0.5) against round(255·c) of
   lightlab.shade: within 8 levels everywhere, median within 2 (Gouraud interpolates towards
   the neighbours within the pixel).
+- GL_FLAT and glClearColor pasted as code: the page against `lightlab render` of the same
+  flat scene, with the same thresholds; the page's background is the clear colour (±2).
 - a click on the projected position of a vertex probes exactly that vertex.
 - bad camera messages: a message naming the camera, scene.json unchanged.
 """
@@ -107,6 +109,26 @@ def test_the_page_draws_what_lightlab_render_draws(pg, served):
     print(f"\npage vs lightlab render {W}x{H}: {100 * off:.2f}% of pixels off by > 24, "
           f"mean |diff| {mean:.2f}")
     assert off <= 0.02 and mean < 1.5
+
+
+def test_flat_shading_and_the_clear_colour_as_lightlab_render_draws_them(pg, served):
+    from lightlab.app.render import render_scene
+    smooth = scene_on(pg, served, "sphere", 24)
+    trigger(pg, "apply_code", "glShadeModel(GL_FLAT);\nglClearColor(0.1, 0.2, 0.3, 1.0);")
+    wait_until(lambda: served.scene()["app"].get("shade_model") == "flat", "flat scene")
+    img = settled(pg)
+    H, W = img.shape[:2]
+    sc = AppScene.from_dict(served.scene())
+    ref = render_scene(sc, (W, H)).astype(int)
+    keep = ~gizmo_mask(pg, sc.camera, W, H)
+    d = np.abs(img.astype(int) - ref).max(axis=2)[keep]
+    off, mean = float((d > 24).mean()), float(np.abs(img.astype(int) - ref)[keep].mean())
+    print(f"\nflat page vs lightlab render: {100 * off:.2f}% off by > 24, mean {mean:.2f}")
+    assert off <= 0.02 and mean < 1.5
+    assert np.abs(img[2, 2].astype(int) - [26, 51, 76]).max() <= 2     # the clear colour
+    assert float((np.abs(img.astype(int) - smooth).max(axis=2) > 8).mean()) > 0.05  # facets
+    trigger(pg, "apply_code", "glShadeModel(GL_SMOOTH);")
+    wait_until(lambda: served.scene()["app"].get("shade_model", "smooth") == "smooth", "smooth")
 
 
 def _visible_sphere_vertices(sc, mesh, n=40):
