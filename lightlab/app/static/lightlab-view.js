@@ -239,7 +239,7 @@
       L.arrivals.push([rev, performance.now()]);
       setColors(sb, "mesh-front", front);
       setColors(sb, "mesh-back", back);
-      sb.render();
+      if (!(sb.interactor && sb.interactor.isAnimating())) sb.render();   // a drag renders anyway
       requestAnimationFrame(() => requestAnimationFrame(() => L.drawn.push([rev, performance.now()])));
     });
     bindPointer(sb);
