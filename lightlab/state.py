@@ -110,7 +110,7 @@ class LightingState:
         return cls()
 
     def copy(self) -> "LightingState":
-        return copy.deepcopy(self)
+        return copy_tree(self)
 
     def enabled_lights(self) -> list:
         return [(i, L) for i, L in enumerate(self.lights) if L.enabled]
@@ -144,6 +144,27 @@ class LightingState:
         base = self.to_dict()
         _merge(base, overrides, "")
         return LightingState.from_dict(base)
+
+
+_ATOMS = (bool, int, float, str, type(None))
+
+
+def copy_tree(obj):
+    """A deep copy of plain data (dataclasses, lists, tuples, dicts of numbers and strings),
+    as copy.deepcopy gives but ~10x faster; anything else goes to copy.deepcopy."""
+    if isinstance(obj, _ATOMS):
+        return obj
+    if isinstance(obj, tuple):
+        return obj if all(isinstance(v, _ATOMS) for v in obj) else tuple(map(copy_tree, obj))
+    if isinstance(obj, list):
+        return [copy_tree(v) for v in obj]
+    if isinstance(obj, dict):
+        return {k: copy_tree(v) for k, v in obj.items()}
+    if hasattr(obj, "__dataclass_fields__") and hasattr(obj, "__dict__"):
+        new = object.__new__(type(obj))
+        new.__dict__.update({k: copy_tree(v) for k, v in obj.__dict__.items()})
+        return new
+    return copy.deepcopy(obj)
 
 
 def check_schema(d: dict, key: str, current: int, path: str | None = None) -> str:

@@ -29,9 +29,9 @@ PY_HEADER = ("# lightlab: GL calls for this state. Lights in eye coordinates for
              "# camera (glLight with an identity modelview).\n")
 
 
-def code_text(scene, view=None) -> tuple:
-    """(C text, Python text) for the scene's eye state."""
-    s = scene.eye_state(view)
+def code_text(scene, view=None, eye=None) -> tuple:
+    """(C text, Python text) for the scene's eye state (`eye`, if the caller has it)."""
+    s = scene.eye_state(view) if eye is None else eye
     return C_HEADER + to_c(s), PY_HEADER + to_python(s)
 
 

@@ -25,7 +25,7 @@ CAMERA_QUIET_S = 0.3     # browser-drawn: after the camera stopped this long
 RESIZE_S = (0.35, 1.0)   # after the drawer opens or closes (its transition), re-measure the view
 PUSH_AGAIN_S = 0.25      # re-push a changed view after this (stale first frames)
 CLICK_PX = 3             # a press and release this close is a click, not a drag
-PANEL_MULTIPLES, PANEL_AB = 3, 6
+PANEL_PLOTS, PANEL_MULTIPLES, PANEL_CODE, PANEL_AB = 2, 3, 5, 6
 MULTIPLES_SIZE, AB_SIZE = (200, 150), (400, 300)
 
 
@@ -46,6 +46,8 @@ class Equation:
         self._snap = {}
         self._frozen_mesh = None
         self._drawer_open = False         # the equation drawer starts closed (eq_drawer)
+        self._names_key = self._names_list = None
+        self._panels_filled = set()       # the panels the last update_fast filled
         if lab.server_render:
             from lightlab.app.probe_view import ProbeArrows
             self.arrows = ProbeArrows(lab.view)
@@ -175,10 +177,18 @@ class Equation:
                                       "scale": probe.fmt(s.scale)}
 
     def _names(self):
+        """The term names of this scene, from the core's terms of one vertex; they depend
+        only on GL_LIGHTING, index mode and which lights are on, so computed once per those."""
         import lightlab
-        m = self.lab.mesh
-        p, n = self.lab.scene.eye_geometry(m.points[:1], m.normals[:1], dtype=np.float32)
-        return terms.names(lightlab.shade(self.lab.scene.eye_state(), p, n, terms=True))
+        s = self.lab.scene.state
+        key = (s.lighting, s.index_mode, tuple(i for i, _ in s.enabled_lights()))
+        if self._names_key != key:
+            m = self.lab.mesh
+            p, n = self.lab.scene.eye_geometry(m.points[:1], m.normals[:1], dtype=np.float32)
+            self._names_list = terms.names(lightlab.shade(self.lab.scene.eye_state(), p, n,
+                                                          terms=True))
+            self._names_key = key
+        return list(self._names_list)
 
     # ---- probe ----------------------------------------------------------------------
     def pick(self, x, y):
@@ -272,16 +282,27 @@ class Equation:
         self._arrows(v)
         st.term_items = [{"title": terms.label(""), "value": ""}] + \
             [{"title": terms.label(n), "value": n} for n in self._names()]
-        eye = lab.scene.eye_state(v)
         light = self._light()
         st.plot_light = light
-        geo = {}
-        if p is not None and p["light"] == light:
-            geo = {g["name"]: g["raw"] for g in p["geometry"]}
-        st.plots = plots.plots(eye, light, geo)
-        st.code_c, st.code_py = codeview.code_text(lab.scene, v)
+        shown = self._panels_filled = self._open_panels()
+        if PANEL_PLOTS in shown or PANEL_CODE in shown:   # closed panels wait until opened
+            eye = lab.eye_state(v)
+            if PANEL_PLOTS in shown:
+                geo = {}
+                if p is not None and p["light"] == light:
+                    geo = {g["name"]: g["raw"] for g in p["geometry"]}
+                st.plots = plots.plots(eye, light, geo)
+            if PANEL_CODE in shown:
+                st.code_c, st.code_py = codeview.code_text(lab.scene, v, eye)
         if self.arrows is not None and _moved(before, self.arrows.shown):
             self._push_image()
+
+    def _open_panels(self) -> set:
+        """The drawer's panels the page shows now (none while the drawer is closed)."""
+        panels = self.state.eq_panels
+        if not self.state.eq_drawer or not isinstance(panels, (list, tuple)):
+            return set()
+        return {p for p in panels if isinstance(p, int)}
 
     def update_slow(self):
         st = self.state
@@ -355,6 +376,8 @@ class Equation:
 
         @st.change("eq_drawer", "eq_panels")
         def _panels(**_):
+            if self._open_panels() - self._panels_filled:   # a panel opened: fill it now
+                self._call_later("fast", 0.0, self.update_fast)
             self._call_later("slow", 0.0, self.update_slow)
             # Re-measure the view only when the drawer really opened or closed: a resize sent
             # while the view mounts (the start-up flush) leaves trame-vtk's view without image.

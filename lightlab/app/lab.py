@@ -257,6 +257,13 @@ class Lab:
             fn()
         return True
 
+    def eye_state(self, view=None):
+        """The scene's eye-space state for `view` (default: the view's camera): the one the
+        colours were shaded with when it is current (shared: do not modify it)."""
+        v = self.view.view_matrix() if view is None else np.asarray(view, dtype=np.float64)
+        s = self.view.shaded_eye_state(self.scene, v)
+        return self.scene.eye_state(v) if s is None else s
+
     def scene_json(self) -> str:
         self.scene.camera = self.view.camera()
         return json.dumps(self.scene.to_dict(), indent=1)

@@ -29,7 +29,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from lightlab.scene import default_state
-from lightlab.state import MAX_LIGHTS, LightingState, StateError, check_schema
+from lightlab.state import MAX_LIGHTS, LightingState, StateError, check_schema, copy_tree
 
 FRAMES = ("eye", "world")
 SHADE_MODELS = ("smooth", "flat")
@@ -143,7 +143,7 @@ class AppScene:
         return sc
 
     def copy(self) -> "AppScene":
-        return copy.deepcopy(self)
+        return copy_tree(self)
 
     # ---- transforms ---------------------------------------------------------------
     def view_matrix(self) -> np.ndarray:

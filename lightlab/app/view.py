@@ -71,6 +71,15 @@ class Shading:
         self._float = np.empty((self.mesh.n_vertices, 3), dtype=np.float32)
         self._eye_key = None
         self._eye = None
+        self._shaded = None                # (scene, view bytes, eye state) of the last shade
+
+    def shaded_eye_state(self, scene: AppScene, v):
+        """The eye state the current colours were shaded with, if they are of `scene`
+        (the same object) and view matrix `v`; else None. Shared: do not modify it."""
+        last = getattr(self, "_shaded", None)
+        if last is not None and last[0] is scene and last[1] == np.asarray(v, np.float64).tobytes():
+            return last[2]
+        return None
 
     def shade_into(self, scene: AppScene, v, front, back):
         """Shade with view matrix `v` into `front` (and `back` with TWO_SIDE on).
@@ -82,6 +91,7 @@ class Shading:
             self._eye_key = key
         t1 = time.perf_counter()
         state = scene.eye_state(v)
+        self._shaded = (scene, key[0], state)
         colorize = self.colorize           # a term view (lightlab.app.terms.colorizer) or None
         res = lightlab.shade(state, self._eye[0], self._eye[1], dtype=np.float32,
                              terms=colorize is not None and state.lighting)

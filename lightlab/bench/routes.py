@@ -120,7 +120,44 @@ def lines(rows) -> list:
     return out
 
 
+def served_change(runs=40, profile=False, top=25) -> dict:
+    """CPU per slider change of the lab `lightlab serve` builds (browser-drawn, default
+    teapot, equation views and lessons attached, no page): the trame state update, Lab.set_control,
+    the recompute, the colour push and the equation views' refresh, run synchronously (no
+    event loop, so nothing is deferred or coalesced). Median process CPU over `runs`."""
+    from lightlab.app.scene_model import AppScene
+    from lightlab.app.serve import make_server
+    server = make_server(AppScene.default(), name=f"profile-change-{os.getpid()}")
+    lab, state = server.lab, server.state
+
+    def change(k):
+        with state:
+            state["l0_diffuse_1"] = SLIDER_VALUES[k % 2]
+            lab.set_control("l0_diffuse_1", SLIDER_VALUES[k % 2])
+    out = {"cpu_ms": _cpu_ms(change, runs), "shade_ms": lab.timing.get("shade_ms", 0.0),
+           "n_vertices": lab.mesh.n_vertices}
+    if profile:
+        import cProfile
+        import io
+        import pstats
+        pr = cProfile.Profile()
+        pr.enable()
+        for k in range(runs):
+            change(k)
+        pr.disable()
+        buf = io.StringIO()
+        pstats.Stats(pr, stream=buf).sort_stats("cumulative").print_stats(top)
+        out["profile"] = buf.getvalue()
+    return out
+
+
 def run_routes(args) -> int:
+    if getattr(args, "profile_change", False):
+        r = served_change(profile=True)
+        print(r["profile"])
+        print(f"served lab, default teapot ({r['n_vertices']:,} vertices): {r['cpu_ms']:.1f} ms "
+              f"server CPU per slider change (median, process CPU time; shade {r['shade_ms']:.1f} ms)")
+        return 0
     rows = measure()
     for line in lines(rows):
         print(line)

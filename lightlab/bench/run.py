@@ -48,6 +48,10 @@ def add_arguments(p):
     p.add_argument("--routes", action="store_true",
                    help="server CPU per slider change: browser-drawn view, VtkLocalView, server "
                         "render (teapot and the 101k S3 sphere)")
+    p.add_argument("--profile-change", action="store_true",
+                   help="with --routes: only the served lab's whole slider change (default "
+                        "teapot, browser-drawn, equation views attached), CPU per change and "
+                        "its cProfile top functions")
     from lightlab.bench import classroom
     classroom.add_arguments(p)
 
