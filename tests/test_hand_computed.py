@@ -16,6 +16,9 @@ import pytest
 import lightlab
 from lightlab import gl
 
+# every test here runs once per evaluator (tests/conftest.py)
+pytestmark = pytest.mark.usefixtures("kernel")
+
 EXACT = 1e-12
 F32 = 3e-5
 SQ2, SQ3 = math.sqrt(2.0), math.sqrt(3.0)

@@ -6,6 +6,9 @@ import pytest
 
 from lightlab import LightingState, StateError, gl, reference_shade, shade
 
+# every test here runs once per evaluator (tests/conftest.py)
+pytestmark = pytest.mark.usefixtures("kernel")
+
 EVALUATORS = {
     "reference": lambda s, V, N: reference_shade(s, V, N),
     "fast-f64": lambda s, V, N: shade(s, V, N, dtype=np.float64, terms=True),
@@ -15,7 +18,9 @@ TOL = {"reference": 1e-12, "fast-f64": 1e-12, "fast-f32": 3e-6}
 
 
 @pytest.fixture(params=list(EVALUATORS))
-def ev(request):
+def ev(request, kernel):
+    if request.param == "reference" and kernel != "numpy":
+        pytest.skip("the reference does not depend on the evaluator: run once")
     return request.param
 
 

@@ -1,11 +1,15 @@
 """Property tests: the fast evaluator against the float64 reference."""
 import numpy as np
+import pytest
 from hypothesis import HealthCheck, given, settings, strategies as st
 
 from lightlab import reference_shade, shade
 from randomstate import random_state, random_vertices
 
-SETTINGS = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+# every test here runs once per evaluator (tests/conftest.py)
+pytestmark = pytest.mark.usefixtures("kernel")
+
+SETTINGS = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
 seeds = st.integers(0, 2 ** 32 - 1)
 
 

@@ -15,7 +15,7 @@ __all__ = ["shade", "reference_shade", "plan_for", "Plan", "ShadeResult"]
 
 
 def shade(state, eye_positions, eye_normals, *, dtype=np.float32, terms=False, colors=None,
-          block=None, specular_table=0) -> ShadeResult:
+          block=None, specular_table=0, kernel=None, power=None) -> ShadeResult:
     """Lit colours of vertices in eye space by the fast evaluator.
 
     eye_positions (N,3) or (N,4), eye_normals (N,3): eye coordinates (normals already
@@ -27,7 +27,12 @@ def shade(state, eye_positions, eye_normals, *, dtype=np.float32, terms=False, c
     "light{i}.diffuse|specular" (N,), "d", "s".
     specular_table=K (a speed-for-error knob for the bench): (n.h)^s from a K-entry
     table with linear interpolation, as Mesa does, instead of exact pow.
+    kernel: "numpy" or "compiled" (numba); default $LIGHTLAB_KERNEL, else compiled when
+    numba is installed. `result.plan.describe()` says which ran.
+    power: the powers' accuracy, "exact" | "poly" (compiled float32 default: from the
+    float's bits, ~1e-7) | "poly-low" (~1e-3 relative, faster) | "table" (specular_table).
     """
     kw = {} if block is None else {"block": int(block)}
     return shade_fast(state, eye_positions, eye_normals, dtype=dtype, terms=terms,
-                      colors=colors, specular_table=specular_table, **kw)
+                      colors=colors, specular_table=specular_table, kernel=kernel,
+                      power=power, **kw)

@@ -43,9 +43,13 @@ class _Work:
         return dict(v[0]), v[1], v[2]
 
 
+POWERS = ("exact", "poly", "poly-low", "table")
+
+
 def shade_fast(state, eye_positions, eye_normals, *, dtype=np.float32, terms=False,
-               colors=None, block=DEFAULT_BLOCK, specular_table=0):
+               colors=None, block=DEFAULT_BLOCK, specular_table=0, kernel=None, power=None):
     """See lightlab.shade."""
+    from lightlab.shading import compiled
     dt = np.dtype(dtype)
     if dt not in (np.dtype(np.float32), np.dtype(np.float64)):
         raise ValueError(f"dtype must be float32 or float64, got {dt}")
@@ -55,15 +59,65 @@ def shade_fast(state, eye_positions, eye_normals, *, dtype=np.float32, terms=Fal
         return _unlit(state, N, colors, dt)
     if specular_table and not (isinstance(specular_table, int) and 2 <= specular_table <= 65536):
         raise ValueError(f"specular_table must be an int in [2, 65536], got {specular_table!r}")
-    plan = plan_for(state, dt, terms, colors is not None, specular_table)
+    kernel = compiled.choose(kernel)
+    power = _power_mode(power, specular_table, kernel, dt)
+    if power == "table" and not specular_table:
+        specular_table = 256
+    plan = plan_for(state, dt, terms, colors is not None, specular_table, kernel, power)
     k = bind(plan, state, dt)
     out = _Outputs(plan, N, dt, k)
+    if kernel == "compiled":
+        def from_factors(Fout):                # terms or colour material: numpy finishes
+            _finish_from_factors(plan, k, Fout, colors, out, N, dt)
+        with np.errstate(over="ignore", under="ignore", divide="ignore", invalid="ignore"):
+            compiled.shade_compiled(plan, k, V, n, colors, out, dt, from_factors)
+        return out.result(plan)
     work = _Work(min(block or _block_size(plan), max(N, 1)), dt, k.n_acc, k.factors.K)
     with np.errstate(over="ignore", under="ignore", divide="ignore"):
         for s in range(0, N, work.size):
             e = min(s + work.size, N)
             _run_block(plan, k, work, V, n, colors, s, e, out)
     return out.result(plan)
+
+
+def _power_mode(power, specular_table, kernel, dt):
+    """The power's accuracy: "exact", "poly", "poly-low" (compiled only) or "table"."""
+    if specular_table:
+        if power not in (None, "table"):
+            raise ValueError(f"power={power!r} contradicts specular_table={specular_table}")
+        return "table"
+    if power is None:                         # the default: exact where it is cheap
+        return "poly" if kernel == "compiled" and dt == np.float32 else "exact"
+    if power not in POWERS:
+        raise ValueError(f"power must be one of {', '.join(POWERS)}, got {power!r}")
+    if power.startswith("poly") and (kernel != "compiled" or dt != np.float32):
+        raise ValueError(f"power={power!r} needs kernel='compiled' and dtype float32")
+    return power
+
+
+def _finish_from_factors(plan, k, Fout, colors, out, N, dt):
+    """Colours (and terms) from the compiled kernel's factor rows, block by block, with
+    the numpy evaluator's accumulate, store_terms and finish."""
+    size = min(_block_size(plan), max(N, 1))
+    w = {"t": np.empty(size, dt), "t2": np.empty(size, dt)}
+    acc_buf = np.empty((k.n_acc, size), dt)
+    Kf = k.factors.K
+    for s in range(0, N, size):
+        e = min(s + size, N)
+        b = e - s
+        ww = {key: v[:b] for key, v in w.items()}
+        acc = acc_buf[:, :b]
+        F = Fout[:Kf, s:e]
+        cm = None if colors is None else colors[s:e].astype(dt, copy=False)
+        k.factors.accumulate(F, acc, cm, ww["t"])
+        if out.terms is not None:
+            tv = {side: {name: arr[s:e] for name, arr in d.items()}
+                  for side, d in out.terms.items()}
+            k.factors.store_terms(F, tv, cm, ww["t"])
+            for j, lp in enumerate(plan.lights):
+                k.store_factor(tv, lp.index, "attenuation", Fout[Kf + 2 * j, s:e], None)
+                k.store_factor(tv, lp.index, "spot", Fout[Kf + 2 * j + 1, s:e], None)
+        k.finish(acc, cm, out, s, e, ww)
 
 
 def _block_size(plan):

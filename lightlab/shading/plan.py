@@ -54,6 +54,8 @@ class Plan:
     keep_terms: bool
     dtype: str
     specular_table: int = 0
+    kernel: str = "numpy"
+    power: str = "exact"
 
     @property
     def needs_specular(self):
@@ -67,6 +69,13 @@ class Plan:
         """The plan in words: which kernels run, which are skipped and why."""
         out = [f"{len(self.lights)} light(s) enabled; disabled lights cost nothing.",
                f"precision: {self.dtype}; vertices in cache-sized blocks."]
+        if self.kernel == "compiled":
+            from lightlab.shading.compiled import describe_runtime
+            out.append(f"evaluator: compiled ({describe_runtime()}): one pass per block of "
+                       "vertices, vectorised, on all cores"
+                       + ("." if not self.keep_terms else "; terms from its factor rows."))
+        else:
+            out.append("evaluator: numpy (one array operation at a time).")
         if self.index_mode:
             out.append("colour-index mode: diffuse and specular weights .30R+.59G+.11B.")
         out.append("two-sided: back colours reuse the dot products with -n and the back material."
@@ -84,6 +93,13 @@ class Plan:
         if self.specular_table:
             out.append(f"specular power from a {self.specular_table}-entry table with linear "
                        "interpolation (Mesa's speed-for-error trade), not exact pow.")
+        elif self.power != "exact":
+            out.append({"poly": "powers from the float's bits: log2 and exp2 polynomials "
+                                "(high degree, ~1e-7 error).",
+                        "poly-low": "powers from the float's bits: low-degree log2/exp2 "
+                                    "polynomials (speed for ~1e-3 relative error)."}[self.power])
+        elif self.kernel == "compiled":
+            out.append("powers by exact pow (scalar libm calls).")
         if self.separate_specular:
             out.append("separate specular: specular sums kept apart, added after the clamp.")
         out.append("terms kept for the term views." if self.keep_terms
@@ -138,7 +154,8 @@ def _light_plan(i, L, state, sides, cm):
                      flags["ambient"], flags["diffuse"], flags["specular"])
 
 
-def structure_key(state, dtype=np.float32, terms=False, has_colors=False, specular_table=0):
+def structure_key(state, dtype=np.float32, terms=False, has_colors=False, specular_table=0,
+                  kernel="numpy", power="exact"):
     """The parts of the state that choose kernels (hashable)."""
     sides = ("front", "back") if state.model.two_side else ("front",)
     cm = tuple(color_material_targets(state, s) if has_colors else () for s in sides)
@@ -148,7 +165,7 @@ def structure_key(state, dtype=np.float32, terms=False, has_colors=False, specul
             state.model.color_control == "separate" and not state.index_mode,
             state.normalize, state.specular_formula == "manpage",
             tuple(m.shininess == 0.0 for m in mats), cm, bool(terms), np.dtype(dtype).name,
-            int(specular_table or 0))
+            int(specular_table or 0), kernel, "table" if specular_table else power)
 
 
 @lru_cache(maxsize=256)
@@ -156,9 +173,10 @@ def _compile(key) -> Plan:
     return Plan(*key)
 
 
-def plan_for(state, dtype=np.float32, terms=False, has_colors=False, specular_table=0) -> Plan:
-    """The cached plan of this state's structure."""
-    return _compile(structure_key(state, dtype, terms, has_colors, specular_table))
+def plan_for(state, dtype=np.float32, terms=False, has_colors=False, specular_table=0,
+             kernel="numpy", power="exact") -> Plan:
+    """The cached plan of this state's structure (and of the evaluator that runs it)."""
+    return _compile(structure_key(state, dtype, terms, has_colors, specular_table, kernel, power))
 
 
 def plan_cache_info():

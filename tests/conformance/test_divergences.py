@@ -15,6 +15,9 @@ import pytest
 
 from .compare import LightlabGL
 
+# every test here runs once per evaluator (tests/conftest.py)
+pytestmark = pytest.mark.usefixtures("kernel")
+
 O = [0.0, 0.0, -2.0]
 
 

@@ -9,6 +9,9 @@ from lightlab import offscreen
 from . import images as im
 from .fbo import restore_mesa_current
 
+# every test here runs once per evaluator (tests/conftest.py)
+pytestmark = pytest.mark.usefixtures("kernel")
+
 SCENES = im.scenes()
 
 

@@ -7,6 +7,9 @@ import pytest
 
 from . import mesa as mesa_mod
 
+# every test here runs once per evaluator (tests/conftest.py)
+pytestmark = pytest.mark.usefixtures("kernel")
+
 ATOL = 2e-6
 O, Z, MZ = [0, 0, 0], [0, 0, 1], [0, 0, -1]
 

@@ -6,6 +6,9 @@ import pytest
 from .cases import CASES, COLOR_TOL, case_by_name, exponent_tol
 from .compare import LightlabGL, compare, observe, observe_mesa, run_case
 
+# every test here runs once per evaluator (tests/conftest.py)
+pytestmark = pytest.mark.usefixtures("kernel")
+
 IDS = [f"{group}-{name}" for group, name, _, _ in CASES]
 
 

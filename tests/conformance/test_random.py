@@ -7,6 +7,9 @@ import pytest
 from .compare import run_case
 from .randomgl import N_STRUCTURES, N_VERTICES, RANDOM_TOL, STRUCTURES, random_program, scene_case
 
+# every test here runs once per evaluator (tests/conftest.py)
+pytestmark = pytest.mark.usefixtures("kernel")
+
 N_SEEDS = 200
 SEEDS = range(N_SEEDS)
 

@@ -1,0 +1,272 @@
+"""The compiled evaluator: the same Plan and binding as the numpy one, run by numba kernels.
+
+`available()` says whether numba imports; `shade_compiled` packs the bound plan (float64
+constants from lightlab.shading.bind, so every rule applied there reaches both
+evaluators) into flat arrays for `lightlab.shading.kernels.run`. Without terms or
+GL_COLOR_MATERIAL colours the kernel is fused (factors, colour products, clamp and the
+write in one pass per block); otherwise it writes the factor rows and the numpy
+evaluator's accumulate / store_terms / finish turn them into colours and terms.
+"""
+from __future__ import annotations
+
+import math
+import os
+import threading
+import time
+
+import numpy as np
+
+from lightlab.shading.result import FACTOR_MAX
+
+_STATE = {}
+ENV = "LIGHTLAB_KERNEL"
+KERNELS = ("numpy", "compiled")
+
+
+def available() -> bool:
+    """Whether the compiled evaluator can run (numba imports)."""
+    if "ok" not in _STATE:
+        try:
+            import numba  # noqa: F401
+            _STATE["ok"] = True
+        except Exception as e:           # ImportError, or a broken llvmlite
+            _STATE["ok"], _STATE["why"] = False, f"{type(e).__name__}: {e}"
+    return _STATE["ok"]
+
+
+def choose(kernel=None) -> str:
+    """The evaluator for a call: the keyword, else $LIGHTLAB_KERNEL, else compiled when
+    numba is installed, numpy otherwise."""
+    src = "kernel"
+    if kernel is None:
+        kernel, src = os.environ.get(ENV) or None, f"${ENV}"
+    if kernel is None:
+        return "compiled" if available() else "numpy"
+    if kernel not in KERNELS:
+        raise ValueError(f"{src} must be one of {', '.join(KERNELS)}, got {kernel!r}")
+    if kernel == "compiled" and not available():
+        raise ValueError(f"{src}='compiled' needs numba ({_STATE.get('why')}); "
+                         "pip install numba, or use kernel='numpy'")
+    return kernel
+
+
+def _kernels():
+    from lightlab.shading import kernels
+    return kernels
+
+
+def describe_runtime() -> str:
+    import numba
+    _pool()
+    return f"numba {numba.__version__}, {_STATE['threads']} thread(s)"
+
+
+# -- packing ----------------------------------------------------------------------------
+def _homogeneous_unit(P):
+    """P (x, y, z, w) divided by its largest |component| (all finite, max 1)."""
+    P = np.asarray(P, dtype=np.float64)
+    m = float(np.max(np.abs(P)))
+    return P / m if m > 0 else P
+
+
+def _pack(plan, k, dt, fused):
+    K = _kernels()
+    nl = len(plan.lights)
+    LF = np.full((max(nl, 1), K.N_LF), -1, dtype=np.int64)[:nl]
+    LC = np.zeros((nl, K.N_LC), dtype=np.float64)
+    rows = k.factors.index
+    hi = float(np.sqrt(_SAFE[dt][1])) / 4
+    for j, (lp, lk) in enumerate(zip(plan.lights, k.lights)):
+        f, c = LF[j], LC[j]
+        f[K.DIRECTIONAL] = lp.directional
+        f[K.ATT_DISTANCE] = lp.attenuation == "distance"
+        f[K.SPOT_MODE] = {"none": 0, "constant": 1, "cone": 2}[lp.spot]
+        f[K.SPOT_POWER] = lp.spot_power
+        f[K.CUTOFF90] = lk.cutoff_is_90
+        f[K.R_AMB] = rows.get((j, "ambient", None), -1)
+        for si in range(2):
+            f[K.R_DIF0 + si] = rows.get((j, "diffuse", si), -1)
+            f[K.R_SPE0 + si] = rows.get((j, "specular", si), -1)
+        f[K.H_ZERO] = (lp.directional and not plan.local_viewer and lk.h_is_zero
+                       and not plan.manpage_specular)
+        P = lk.P64
+        c[K.LX:K.LZ + 1] = _unit(P[:3])
+        Ph = _homogeneous_unit(P)
+        c[K.PHX:K.PHW + 1] = Ph
+        far = False
+        if P[3] != 0:
+            with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
+                Pe = Ph[:3] / Ph[3]
+            far = not (np.all(np.isfinite(Pe)) and np.max(np.abs(Pe)) <= hi)
+            c[K.PX:K.PZ + 1] = 0.0 if far else Pe
+        f[K.FAR] = far
+        c[K.K0:K.K2 + 1] = lk.k
+        c[K.SC_CONST] = lk.scale
+        c[K.ATT_CONST] = lk.att
+        c[K.SDX:K.SDZ + 1] = lk.sd64
+        c[K.COS_CUT] = lk.cos_cutoff64
+        c[K.SPOT_EXP] = lk.spot_exponent64
+        c[K.HX:K.HZ + 1] = lk.h_hat
+        c[K.SPOT_CONST] = lk.spot
+    G = np.zeros(K.N_G, dtype=np.int64)
+    shin = [float(m.shininess) for m in k.mats]
+    G[K.NSIDES] = len(plan.sides)
+    G[K.LOCAL_VIEWER] = plan.local_viewer
+    G[K.NORMALIZE] = plan.normalize
+    G[K.MANPAGE] = plan.manpage_specular
+    G[K.INDEX_MODE] = plan.index_mode
+    G[K.SEPARATE] = plan.separate_specular
+    G[K.POW_MODE] = K.POW_MODES[plan.power]
+    G[K.FUSED] = fused
+    G[K.KEEP_TERMS] = plan.keep_terms
+    G[K.NEEDS_EYE] = plan.local_viewer and (plan.needs_specular or plan.manpage_specular)
+    G[K.NFACT] = k.factors.K
+    G[K.SAME_SHININESS] = len(shin) == 2 and shin[0] == shin[1]
+    S = np.array(shin + [0.0] * (2 - len(shin)))
+    size = plan.specular_table or 2
+    tabs = [_table(m.shininess, size, dt) for m in k.mats]
+    tabs += tabs[-1:] * (2 - len(tabs))
+    T0, TD, TK = (np.stack([t[i] for t in tabs]) for i in range(3))
+    Pm = k.factors.Pm
+    nzr, nzk = np.nonzero(Pm)
+    FIN = np.zeros((2, 4), dt)
+    for si, m in enumerate(k.mats):
+        if plan.index_mode:
+            FIN[si, :3] = m.color_indexes
+        else:
+            FIN[si, 0] = min(max(m.diffuse[3], 0.0), 1.0)
+    lo, hi2 = _SAFE[dt]
+    Kc = np.zeros(K.N_KC, dt)
+    Kc[K.KC_ONE], Kc[K.KC_FMAX], Kc[K.KC_LO], Kc[K.KC_HI] = 1.0, FACTOR_MAX, lo, hi2
+    Kc[K.KC_BOUNDARY] = _BOUNDARY[dt]
+    Kc[K.KC_NMAX] = 1.0 + 1e-6
+    with np.errstate(over="ignore"):
+        LCc = LC.astype(dt)
+    return dict(LF=LF, LC=LC, LCc=LCc, G=G, S=S, Sc=S.astype(dt), T0=T0, TD=TD, TK=TK,
+                NZR=nzr.astype(np.int64), NZK=nzk.astype(np.int64),
+                NZV=Pm[nzr, nzk].astype(dt), C0=np.asarray(k.factors.c0, dt).reshape(-1),
+                FIN=FIN, Kc=Kc)
+
+
+# Squared lengths the fast arithmetic uses unscaled (as lightlab.shading.vectors.SAFE_RANGE);
+# outside, the vertex is recomputed in float64 with scaling.
+_SAFE = {np.dtype(np.float32): (1e-30, 1e37), np.dtype(np.float64): (1e-290, 1e290)}
+# |n.VP| or |x - cos c_rli| below this: f_i / the cone edge decided in float64.
+_BOUNDARY = {np.dtype(np.float32): 1e-5, np.dtype(np.float64): 1e-12}
+
+
+def _table(s, size, dt):
+    """(t0, dt, (scale, top)): lightlab.shading.vectors.PowerTable as kernel arrays."""
+    from lightlab.shading.vectors import PowerTable
+    t = PowerTable(s, size, dt)
+    from lightlab.shading.vectors import FLUSH_BELOW
+    return t.t0, t.dt, np.array([t.scale, t.top, FLUSH_BELOW[dt], 0.0], dt)
+
+
+def _unit(v):
+    v = np.asarray(v, dtype=np.float64)
+    m = np.max(np.abs(v))
+    if m == 0:
+        return np.zeros_like(v)
+    v = v / m
+    return v / math.sqrt(float(v @ v))
+
+
+def _inputs(V, n, dt):
+    """C-contiguous float32/float64 inputs, n in V's dtype (no copy when they already are)."""
+    vt = V.dtype if V.dtype in (np.float32, np.float64) else dt
+    V = np.ascontiguousarray(V, dtype=vt)
+    n = np.ascontiguousarray(n, dtype=vt)
+    return V, n
+
+
+def shade_compiled(plan, k, V, n, colors, out, dt, block_fn):
+    """Run the kernel for a bound plan into `out` (lightlab.shading.fast._Outputs)."""
+    K = _kernels()
+    fused = not plan.keep_terms and colors is None
+    a = _pack(plan, k, dt, fused)
+    V, n = _inputs(V, n, dt)
+    N = V.shape[0]
+    front = out.final[plan.sides[0]]
+    back = out.final[plan.sides[-1]]
+    f2, b2 = (front.reshape(N, -1), back.reshape(N, -1))
+    rows = k.factors.K + (2 * len(plan.lights) if plan.keep_terms else 0)
+    Fout = np.empty((1, 1), dt) if fused else np.empty((max(rows, 1), N), dt)
+    _timed_run(K.run, (V, n, a["LF"], a["LC"], a["LCc"], a["G"], a["S"], a["Sc"], a["T0"],
+                       a["TD"], a["TK"], a["NZR"], a["NZK"], a["NZV"], a["C0"], a["FIN"],
+                       a["Kc"], f2, b2, Fout))
+    if not fused:
+        block_fn(Fout)
+    return out
+
+
+# -- compile time ---------------------------------------------------------------------------
+COMPILE_LOG = []        # {"inputs", "compute", "seconds", "source": "compiled" | "disk cache"}
+
+
+CHUNK = 32768          # vertices per task handed to a thread
+
+
+def _pool():
+    if "pool" not in _STATE:
+        from concurrent.futures import ThreadPoolExecutor
+        _STATE["threads"] = max(1, int(os.environ.get("LIGHTLAB_THREADS") or os.cpu_count() or 1))
+        _STATE["pool"] = ThreadPoolExecutor(_STATE["threads"], thread_name_prefix="lightlab-kernel")
+    return _STATE["pool"]
+
+
+def _run_all_from(fn, args, start):
+    N = args[0].shape[0]
+    futs = [_pool().submit(fn, s, min(s + CHUNK, N), *args) for s in range(start, N, CHUNK)]
+    for f in futs:
+        f.result()
+
+
+def _timed_run(fn, args):
+    sigs = len(fn.signatures)
+    hits = _cache_hits(fn)
+    t0 = time.perf_counter()
+    N = args[0].shape[0]
+    if sigs == 0 or N <= CHUNK:                      # the first call compiles: run it here
+        fn(0, min(N, CHUNK), *args)
+        if N > CHUNK:
+            _run_all_from(fn, args, CHUNK)
+    else:
+        _run_all_from(fn, args, 0)
+    if len(fn.signatures) > sigs:            # this call compiled or loaded a signature
+        COMPILE_LOG.append({"inputs": args[0].dtype.name, "compute": args[-3].dtype.name,
+                            "seconds": time.perf_counter() - t0 ,
+                            "source": "disk cache" if _cache_hits(fn) > hits else "compiled"})
+
+
+def _cache_hits(fn):
+    try:
+        return sum(fn.stats.cache_hits.values())
+    except Exception:
+        return 0
+
+
+def warm_up(dtypes=(np.float32,), inputs=(np.float32, np.float64), background=False):
+    """Compile (or load from the on-disk cache) the kernels for these compute and input
+    dtypes, so the first real call does not pay it. background=True: in a daemon thread."""
+    if not available():
+        return None
+
+    def work():
+        from lightlab.shading import shade
+        from lightlab.state import LightingState
+        s = LightingState()
+        s.lighting = True
+        s.lights[0].enabled = True
+        for it in inputs:
+            V = np.zeros((4, 3), it)
+            V[:, 2] = -1
+            N = np.tile(np.array([0, 0, 1], it), (4, 1))
+            for d in dtypes:
+                shade(s, V, N, dtype=d, kernel="compiled")
+    if background:
+        t = threading.Thread(target=work, name="lightlab-kernel-warm-up", daemon=True)
+        t.start()
+        return t
+    work()
+    return None

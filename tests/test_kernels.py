@@ -1,0 +1,92 @@
+"""The compiled evaluator's own parts: choosing it, its powers, its plan words, its cache."""
+import numpy as np
+import pytest
+
+from lightlab import reference_shade, shade
+from lightlab.bench import scenes
+from lightlab.shading import compiled
+
+needs_numba = pytest.mark.skipif(not compiled.available(), reason="numba not installed")
+
+
+def test_kernel_fixture_selects_the_evaluator(kernel):
+    r = shade(scenes.scene("S1"), *scenes.vertices(10))
+    assert r.plan.kernel == kernel
+    words = " ".join(r.plan.describe())
+    assert f"evaluator: {kernel}" in words
+
+
+def test_bad_kernel_names_are_rejected(monkeypatch):
+    with pytest.raises(ValueError, match="kernel must be one of numpy, compiled, got 'gpu'"):
+        shade(scenes.scene("S1"), *scenes.vertices(4), kernel="gpu")
+    monkeypatch.setenv("LIGHTLAB_KERNEL", "fast")
+    with pytest.raises(ValueError, match=r"\$LIGHTLAB_KERNEL must be one of"):
+        shade(scenes.scene("S1"), *scenes.vertices(4))
+
+
+def test_power_modes_need_the_compiled_float32_path():
+    with pytest.raises(ValueError, match="power='poly' needs kernel='compiled'"):
+        shade(scenes.scene("S1"), *scenes.vertices(4), kernel="numpy", power="poly")
+    with pytest.raises(ValueError, match="power must be one of"):
+        shade(scenes.scene("S1"), *scenes.vertices(4), power="cubic")
+
+
+@needs_numba
+@pytest.mark.parametrize("power, tol", [("exact", 2e-7), ("poly", 3e-7), ("poly-low", 2e-2),
+                                        ("table", 3e-2)])
+@pytest.mark.parametrize("s", [0.5, 4.0, 30.0, 100.0, 128.0])
+def test_power_accuracy_and_no_subnormals(power, tol, s):
+    """x^s over [0, 1] per mode against float64 pow (the table: Mesa's 256 entries), through
+    the kernel's own power rows; results never in (0, 2^-100)."""
+    from lightlab.shading import kernels as K
+    x = np.concatenate([np.linspace(0, 1, 4097), [1e-30, 1e-38, 0.5 ** 0.5, 2 ** -0.5 + 1e-7]])
+    x = x.astype(np.float32)
+    out = np.zeros_like(x)
+    t = compiled._table(s, 256, np.dtype(np.float32))
+    K.power_rows(x, out, len(x), np.float32(s), K.POW_MODES[power], *t)
+    truth = x.astype(np.float64) ** s
+    err = np.abs(out - truth)
+    assert err.max() <= tol, err.max()
+    assert not np.any((out > 0) & (out < 2.0 ** -100))
+    assert np.all(np.isfinite(out))
+
+
+@needs_numba
+@pytest.mark.parametrize("scene", ["S1", "S2", "S3", "S4"])
+def test_frontier_is_ordered_by_error(scene):
+    """exact <= poly < poly-low on the bench scenes (float32 against the reference)."""
+    st = scenes.scene(scene)
+    V, N = scenes.vertices(3000, seed=3)
+    ref = reference_shade(st, V, N)
+    err = {}
+    for p in ("exact", "poly", "poly-low"):
+        r = shade(st, V, N, kernel="compiled", power=p)
+        err[p] = max(np.abs(r.front - ref.front).max(), np.abs(r.back - ref.back).max())
+    scale = 255.0 if st.index_mode else 1.0
+    assert err["exact"] <= 3e-5 * scale and err["poly"] <= 3e-5 * scale
+    assert err["poly-low"] > err["poly"]
+
+
+@needs_numba
+def test_describe_names_the_power():
+    st = scenes.scene("S3")
+    V, N = scenes.vertices(10)
+    words = {p: " ".join(shade(st, V, N, kernel="compiled", power=p).plan.describe())
+             for p in ("exact", "poly", "poly-low")}
+    assert "exact pow" in words["exact"]
+    assert "high degree" in words["poly"]
+    assert "low-degree" in words["poly-low"]
+    table = " ".join(shade(st, V, N, kernel="compiled", specular_table=256).plan.describe())
+    assert "256-entry table" in table
+
+
+@needs_numba
+def test_compiled_float32_inputs_and_homogeneous_positions():
+    st = scenes.scene("S3")
+    V, N = scenes.vertices(5000, seed=4)
+    V4 = np.concatenate([V * 2.0, np.full((len(V), 1), 2.0)], axis=1)
+    ref = reference_shade(st, V, N)
+    for a, b in ((V.astype(np.float32), N.astype(np.float32)), (V4, N)):
+        r = shade(st, a, b, kernel="compiled")
+        assert np.abs(r.front - ref.front).max() <= 3e-5
+        assert np.abs(r.back - ref.back).max() <= 3e-5
