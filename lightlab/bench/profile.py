@@ -25,28 +25,65 @@ KERNELS = {
 }
 
 
-def profile(name="S3", n=1_000_000):
+COMPILED = {
+    "_pack": "bind's constants packed into kernel arrays",
+    "_inputs": "inputs as C-contiguous float arrays",
+    "_run_all_from": "the kernel on all cores (waiting for its tasks)",
+    "_finish_from_factors": "numpy colours/terms from factor rows",
+}
+
+
+def profile(name="S3", n=1_000_000, kernel="numpy"):
     state = scenes.scene(name)
     V, N = scenes.vertices(n)
-    shade(state, V, N, dtype=np.float32)
+    shade(state, V, N, dtype=np.float32, kernel=kernel)
     pr = cProfile.Profile()
     pr.enable()
-    shade(state, V, N, dtype=np.float32)
+    shade(state, V, N, dtype=np.float32, kernel=kernel)
     pr.disable()
+    names = KERNELS if kernel == "numpy" else COMPILED
     st = pstats.Stats(pr)
     total = sum(v[3] for k, v in st.stats.items() if k[2] == "shade_fast")
     rows = []
     for (_, _, fn), v in st.stats.items():
-        if fn in KERNELS:
+        if fn in names:
             rows.append((fn, v[3], v[1]))      # cumulative time, calls
     rows.sort(key=lambda r: -r[1])
     return total, rows
 
 
-def profile_lines(name="S3", n=1_000_000):
-    total, rows = profile(name, n)
-    out = [f"profile of lightlab-f32 on {name}, {n:,} vertices: {total * 1e3:.0f} ms under cProfile",
-           f"{'kernel':<18} {'what':<40} {'ms':>7} {'share':>6} {'calls':>6}"]
+def profile_lines(name="S3", n=1_000_000, kernel="numpy"):
+    total, rows = profile(name, n, kernel)
+    what = KERNELS if kernel == "numpy" else COMPILED
+    label = "numpy-f32" if kernel == "numpy" else "lightlab-f32 (compiled)"
+    out = [f"profile of {label} on {name}, {n:,} vertices: {total * 1e3:.0f} ms under cProfile",
+           f"{'function':<20} {'what':<48} {'ms':>7} {'share':>6} {'calls':>6}"]
     for fn, t, calls in rows:
-        out.append(f"{fn:<18} {KERNELS[fn]:<40} {t * 1e3:7.1f} {100 * t / total:5.1f}% {calls:6d}")
+        out.append(f"{fn:<20} {what[fn]:<48} {t * 1e3:7.1f} {100 * t / total:5.1f}% {calls:6d}")
+    if kernel == "compiled":
+        out.append("(the kernel is one compiled call per task: cProfile cannot see inside it; "
+                   "the power's share is measured below)")
     return out
+
+
+def power_lines(n=1_000_000, shininess=100.0, runs=7):
+    """The power x^s alone, per accuracy, one thread, n float32 values in [0, 1]: ms and max
+    error against float64 pow (the frontier's core)."""
+    from lightlab.bench.run import median_seconds
+    from lightlab.shading import compiled
+    if not compiled.available():
+        return ["numba not installed: no compiled powers"]
+    from lightlab.shading import kernels as K
+    x = np.random.default_rng(0).uniform(0, 1, n).astype(np.float32)
+    out = np.empty_like(x)
+    truth = x.astype(np.float64) ** shininess
+    t = compiled._table(shininess, 256, np.dtype(np.float32))
+    lines = [f"x^{shininess:g} over {n:,} float32 values in [0, 1], one thread (power_rows):",
+             f"{'power':<10} {'ms':>7} {'max abs err':>12}"]
+    for mode in ("exact", "poly", "poly-low", "table"):
+        fn = lambda: K.power_rows(x, out, n, np.float32(shininess), K.POW_MODES[mode], *t)  # noqa: E731
+        ms = 1e3 * median_seconds(fn, runs)
+        lines.append(f"{mode:<10} {ms:7.2f} {np.abs(out - truth).max():12.2e}")
+    ms = 1e3 * median_seconds(lambda: np.exp(np.float32(shininess) * np.log(x)), runs)
+    lines.append(f"{'numpy':<10} {ms:7.2f}   (np.exp(s * np.log(x)), the numpy evaluator's)")
+    return lines

@@ -18,26 +18,44 @@ def _get(rows, scene, variant, n):
     return None
 
 
-def targets(rows):
+def frontier(rows, scene, n):
+    """The compiled float32 power variants of one scene, most exact first: (name, err,
+    Mvert/s, dominated_by or None). Dominated: another is at least as exact and as fast."""
+    from lightlab.bench.variants import FRONTIER
+    pts = [r for r in (_get(rows, scene, v, n) for v in FRONTIER) if r]
+    pts.sort(key=lambda r: (r["max_abs_err"], FRONTIER.index(r["variant"])))
+    out = []
+    for r in pts:
+        by = [q["variant"] for q in pts if q is not r and q["max_abs_err"] <= r["max_abs_err"]
+              and q["mverts_per_s"] >= r["mverts_per_s"]]
+        out.append((r["variant"], r["max_abs_err"], r["mverts_per_s"], by[0] if by else None))
+    return out
+
+
+def targets(rows, report=None):
     """The issue's targets, each with the measured figure and PASS/MISS."""
+    report = report or {}
     n = max(r["vertices"] for r in rows)
     out = [f"targets at {n:,} vertices (ratios from this run):"]
 
     def line(ok, text):
         out.append(f"  [{'PASS' if ok else 'MISS'}] {text}")
 
-    def ratio(scene, need):
-        a, b = _get(rows, scene, "lightlab-f32", n), _get(rows, scene, "naive-numpy", n)
+    def ratio(scene, a_name, b_name, need):
+        a, b = _get(rows, scene, a_name, n), _get(rows, scene, b_name, n)
         if a and b:
             x = a["mverts_per_s"] / b["mverts_per_s"]
-            line(x >= need, f"{scene} lightlab-f32 / naive-numpy = {x:.2f} (need >= {need})"
+            line(x >= need, f"{scene} {a_name} / {b_name} = {x:.2f} (need >= {need})"
                  f"; {a['mverts_per_s']:.1f} vs {b['mverts_per_s']:.1f} Mvert/s")
-    ratio("S1", 2.4)
-    ratio("S3", 5.0)
-    s1, s3 = _get(rows, "S1", "lightlab-f32", n), _get(rows, "S3", "lightlab-f32", n)
-    if s1 and s3:
-        x = s1["mverts_per_s"] / s3["mverts_per_s"]
-        line(x >= 5, f"S1 per vertex {x:.1f}x cheaper than S3 (need >= 5)")
+    ratio("S1", "lightlab-f32", "mesa-llvmpipe", 1.5)
+    ratio("S3", "lightlab-f32", "mesa-llvmpipe", 1.5)
+    ratio("S4", "lightlab-f32", "numpy-f32", 3.0)
+    ratio("S1", "lightlab-f32", "naive-numpy", 2.4)
+    ratio("S3", "lightlab-f32", "naive-numpy", 5.0)
+    ui = report.get("ui_sphere_shade_ms") or {}
+    if "compiled" in ui:
+        line(ui["compiled"] <= 8, f"bench --ui sphere ({ui['vertices']:,} vertices, S3 lights) "
+             f"shades in {ui['compiled']:.1f} ms compiled (need <= 8; numpy {ui['numpy']:.1f} ms)")
     for sc in ("S1", "S2", "S3"):
         r = _get(rows, sc, "lightlab-f32", n)
         if r:
@@ -45,10 +63,30 @@ def targets(rows):
                  f"{sc} lightlab-f32 max err {r['max_abs_err']:.2e} (<= 3e-5), "
                  f"8-bit mismatches {100 * r['mismatch_8bit']:.4f} % (<= 0.01 %)")
     for r in rows:
-        if r["variant"] == "lightlab-f32" and r["vertices"] == n and r["peak_mb"] is not None:
+        if r["variant"] in ("lightlab-f32", "numpy-f32") and r["vertices"] == n \
+                and r["peak_mb"] is not None:
             x = r["peak_mb"] / r["inputs_outputs_mb"]
-            line(x < 3, f"{r['scene']} lightlab-f32 peak {r['peak_mb']:.0f} MB = {x:.2f}x "
-                 f"inputs+outputs ({r['inputs_outputs_mb']:.0f} MB; need < 3x)")
+            need = 2 if r["variant"] == "lightlab-f32" else 3
+            line(x <= need, f"{r['scene']} {r['variant']} peak {r['peak_mb']:.0f} MB = {x:.2f}x "
+                 f"inputs+outputs ({r['inputs_outputs_mb']:.0f} MB; need <= {need}x)")
+    if report.get("quick") and "wall_seconds" in report:
+        w = report["wall_seconds"]
+        line(w < 90, f"bench --quick rows took {w:.0f} s (need < 90 s)")
+    for sc in sorted({r["scene"] for r in rows}):
+        pts = frontier(rows, sc, n)
+        if len(pts) < 2:
+            continue
+        real = [p for p in pts if p[3] is None]
+        text = " -> ".join(f"{v.replace('lightlab-f32', 'f32') or 'f32'} {e:.1e} @ {m:.1f}"
+                           + (f" (dominated by {d.replace('lightlab-', '')})" if d else "")
+                           for v, e, m, d in pts)
+        line(len(real) >= 2, f"{sc} power frontier, max err @ Mvert/s, most exact first: {text}")
+    c = report.get("compile")
+    if c and "error" not in c:
+        a, b = c["empty cache"], c["disk cache"]
+        out.append(f"  [INFO] compiled kernels, fresh process, first call: {a['first_call_s']:.1f} s "
+                   f"with an empty numba cache (compile), {b['first_call_s']:.2f} s from the disk "
+                   f"cache; a later call {b['next_call_s'] * 1e3:.1f} ms (1k vertices, S3)")
     return out
 
 
@@ -60,7 +98,13 @@ def plot(rows, path):
     n = max(r["vertices"] for r in rows)
     markers = {"S1": "o", "S2": "s", "S3": "^", "S4": "D"}
     variants = sorted({r["variant"] for r in rows})
-    colors = dict(zip(variants, plt.rcParams["axes.prop_cycle"].by_key()["color"]))
+    cmap = plt.get_cmap("tab20")
+    colors = {v: cmap(i % 20) for i, v in enumerate(variants)}
+    for sc in markers:                               # the compiled power frontier per scene
+        pts = [p for p in frontier(rows, sc, n) if p[3] is None]
+        if len(pts) >= 2:
+            ax.plot([max(p[1], 1e-16) for p in pts], [p[2] for p in pts], color="0.6",
+                    lw=1, ls="--", zorder=0)
     for r in rows:
         if r["vertices"] != n:
             continue
@@ -78,7 +122,8 @@ def plot(rows, path):
     ax.set_yscale("log")
     ax.set_xlabel("max abs error vs reference-f64 (1e-16 = exact floor)")
     ax.set_ylabel("Mvert/s")
-    ax.set_title(f"lightlab bench: speed against error at {n:,} vertices")
+    ax.set_title(f"lightlab bench: speed against error at {n:,} vertices "
+                 "(dashed: the compiled power frontier)")
     ax.grid(True, which="both", alpha=0.3)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
@@ -98,6 +143,11 @@ def markdown(report, profile_sections, path, plot_path=None):
              "absolute, against `reference-f64` on the same inputs; colour-index rows (S4) "
              "measure index units (0..255). Mesa's error is over the first 10,000 vertices' "
              "front colours read back through feedback mode; its memory is not traced.", "",
+             "lightlab-* rows are the compiled evaluator (numba), numpy-* the numpy "
+             "evaluator (the fallback without numba); lightlab-f32 is what `lightlab.shade` "
+             "does by default. reference-f64 is timed from its single (traced) evaluation, "
+             "every other row is the median of the timed runs. Compiled rows' peak MB adds "
+             "the kernel's scratch (numba allocations, which tracemalloc cannot see).", "",
              "| scene | variant | vertices | Mvert/s | max err | p99.9 err | 8-bit diff | peak MB |",
              "|---|---|---:|---:|---:|---:|---:|---:|"]
     for r in rows:
@@ -108,7 +158,7 @@ def markdown(report, profile_sections, path, plot_path=None):
         import os
         rel = os.path.relpath(plot_path, os.path.dirname(os.path.abspath(path)))
         lines += ["", f"![Mvert/s against max error, log axes]({rel})"]
-    lines += ["", "## Targets", "", "```"] + targets(rows) + ["```", ""]
+    lines += ["", "## Targets", "", "```"] + targets(rows, report) + ["```", ""]
     for title, body in profile_sections:
         lines += [f"## {title}", "", "```"] + body + ["```", ""]
     with open(path, "w") as f:

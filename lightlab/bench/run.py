@@ -42,6 +42,8 @@ def add_arguments(p):
     p.add_argument("--json", metavar="FILE", help="write the rows as JSON")
     p.add_argument("--plot", metavar="FILE.png", help="Mvert/s against max error, log axes")
     p.add_argument("--no-mesa", action="store_true", help="skip the mesa-llvmpipe peer")
+    p.add_argument("--variants", nargs="+", metavar="NAME",
+                   help="only these variants (reference-f64, the truth, always runs)")
     p.add_argument("--markdown", metavar="FILE.md", help="write the report (table, targets, profile)")
     p.add_argument("--ui", action="store_true",
                    help="measure slider-to-image latency in headless Chromium instead")
@@ -95,10 +97,17 @@ def median_seconds(fn, runs, warm_up=True):
 def _peak_mb(fn):
     tracemalloc.start()
     try:
+        t0 = time.perf_counter()
         fn()
+        fn.traced_seconds = time.perf_counter() - t0
         return tracemalloc.get_traced_memory()[1] / 2 ** 20
     finally:
         tracemalloc.stop()
+
+
+def _traced_seconds(fn):
+    """A single-run row (the reference): the time of its one, traced evaluation."""
+    return fn.traced_seconds
 
 
 def errors(result, reference):
@@ -115,9 +124,9 @@ def errors(result, reference):
     return float(err.max()), float(np.quantile(err, 0.999)), float(diff8.mean())
 
 
-def bench(scene_names, sizes, runs=5, mesa=True, progress=True):
+def bench(scene_names, sizes, runs=5, mesa=True, progress=True, names=None):
     runs = max(5, int(runs))
-    vs = variants.available(mesa)
+    vs = variants.available(mesa, names)
     bar = Progress(len(scene_names) * len(sizes) * len(vs)) if progress else None
     rows = []
     for name in scene_names:
@@ -132,12 +141,14 @@ def bench(scene_names, sizes, runs=5, mesa=True, progress=True):
                     continue
                 fn = v.prepare(state, V, N)
                 peak = v.peak_mb(fn, _peak_mb)       # traced run, also the warm-up
-                t = median_seconds(fn, runs, warm_up=peak is None)
+                n_runs = v.runs or runs
+                t = (median_seconds(fn, n_runs, warm_up=peak is None) if n_runs > 1
+                     else _traced_seconds(fn))
                 out = v.colors(fn)
                 if v.name == "reference-f64":
                     ref = out
                 e = errors(v.error_view(out, V, N, state), v.error_view(ref, V, N, state))
-                rows.append({"scene": name, "variant": v.name, "vertices": n,
+                rows.append({"scene": name, "variant": v.name, "vertices": n, "runs": n_runs,
                              "mverts_per_s": n / t / 1e6, "seconds": t,
                              "max_abs_err": e[0], "p999_abs_err": e[1], "mismatch_8bit": e[2],
                              "peak_mb": peak,
@@ -159,14 +170,21 @@ def run(args) -> int:
         print(f"lightlab bench: {e}", file=sys.stderr)
         return 2
     t0 = time.perf_counter()
-    rows = bench(args.scenes, sizes, args.runs, mesa=not args.no_mesa)
+    try:
+        rows = bench(args.scenes, sizes, args.runs, mesa=not args.no_mesa, names=args.variants)
+    except ValueError as e:
+        print(f"lightlab bench: {e}", file=sys.stderr)
+        return 2
     wall = time.perf_counter() - t0
+    from lightlab.bench import extras
+    extra = extras.measure(args.scenes)
     report = {"machine": machine_info(), "command": "lightlab bench " + " ".join(sys.argv[2:]),
               "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
-              "wall_seconds": wall, "mesa": variants.mesa_version(), "rows": rows}
+              "wall_seconds": wall, "mesa": variants.mesa_version(), "rows": rows,
+              "quick": bool(args.quick), **extra}
     from lightlab.bench.report import print_table, targets
     print_table(rows)
-    for line in targets(rows):
+    for line in targets(rows, report):
         print(line)
     print(f"total {wall:.1f} s")
     if args.json:
@@ -179,7 +197,9 @@ def run(args) -> int:
         from lightlab.bench.profile import profile_lines
         from lightlab.bench.report import markdown
         n = max(sizes)
-        sections = [(f"Where the time goes ({sc}, lightlab-f32)", profile_lines(sc, n))
-                    for sc in ("S1", "S3") if sc in args.scenes]
+        sections = [(f"Where the time goes ({sc}, {ev})", profile_lines(sc, n, ev))
+                    for ev in ("numpy", "compiled") for sc in ("S1", "S3") if sc in args.scenes]
+        from lightlab.bench.profile import power_lines
+        sections.append(("The power alone", power_lines()))
         markdown(report, sections, args.markdown, args.plot)
     return 0

@@ -1,4 +1,5 @@
-"""The bench's variants: ours, the reference, the naive peer, Mesa, and a knob."""
+"""The bench's variants: ours (compiled and numpy evaluators, at several power accuracies),
+the reference, the naive peer and Mesa."""
 from __future__ import annotations
 
 import numpy as np
@@ -9,8 +10,11 @@ MESA_SUBSET = 10_000          # vertices read back through feedback for Mesa's e
 
 
 class Variant:
-    def __init__(self, name, fn, dtype=None):
-        self.name, self._fn, self.dtype = name, fn, dtype
+    runs = None                  # None: the bench's --runs
+
+    def __init__(self, name, fn, dtype=None, kernel=None, scratch=None):
+        self.name, self._fn, self.dtype, self.kernel = name, fn, dtype, kernel
+        self._scratch = scratch
 
     def supports(self, state):
         return True
@@ -31,7 +35,12 @@ class Variant:
         return out
 
     def peak_mb(self, call, measure):
-        return measure(call)
+        peak = measure(call)
+        r = call.box.get("out")
+        if self.kernel == "compiled" and r is not None and getattr(r, "plan", None):
+            from lightlab.shading.compiled import scratch_bytes
+            peak += scratch_bytes(r.plan) / 2 ** 20      # numba's scratch is not traced
+        return peak
 
     def io_mb(self, V, N, out):
         f, b = out
@@ -104,14 +113,48 @@ def chunked_reference(state, V, N):
     return front, back
 
 
-def available(mesa=True):
+class Reference(Variant):
+    """The truth: its one evaluation gives the errors' reference and its (single-run) time."""
+    runs = 1
+
+    def __init__(self):
+        super().__init__("reference-f64", chunked_reference)
+
+    def peak_mb(self, call, measure):
+        return measure(call)
+
+
+def _ours(kernel, dt, **kw):
+    return lambda s, V, N: shade(s, V, N, dtype=dt, kernel=kernel, **kw)
+
+
+# The power frontier of the compiled float32 evaluator, most exact first (report.frontier).
+FRONTIER = ("lightlab-f32-exact", "lightlab-f32", "lightlab-f32-poly-low", "lightlab-f32-table256")
+
+
+def available(mesa=True, names=None):
+    """The variants in table order; `names`: only those (the reference always runs)."""
     from lightlab.bench.naive import naive_shade
-    vs = [Variant("reference-f64", chunked_reference),
-          Variant("lightlab-f32", lambda s, V, N: shade(s, V, N, dtype=np.float32)),
-          Variant("lightlab-f64", lambda s, V, N: shade(s, V, N, dtype=np.float64)),
-          Variant("lightlab-f32-table256",
-                  lambda s, V, N: shade(s, V, N, dtype=np.float32, specular_table=256)),
-          Variant("naive-numpy", naive_shade)]
+    from lightlab.shading import compiled
+    f32, f64 = np.float32, np.float64
+    vs = [Reference()]
+    if compiled.available():
+        c = "compiled"
+        vs += [Variant("lightlab-f32", _ours(c, f32), kernel=c),       # the default: power "poly"
+               Variant("lightlab-f32-exact", _ours(c, f32, power="exact"), kernel=c),
+               Variant("lightlab-f32-poly-low", _ours(c, f32, power="poly-low"), kernel=c),
+               Variant("lightlab-f32-table256", _ours(c, f32, specular_table=256), kernel=c),
+               Variant("lightlab-f64", _ours(c, f64), kernel=c)]
+    vs += [Variant("numpy-f32", _ours("numpy", f32), kernel="numpy"),
+           Variant("numpy-f64", _ours("numpy", f64), kernel="numpy"),
+           Variant("numpy-f32-table256", _ours("numpy", f32, specular_table=256), kernel="numpy"),
+           Variant("naive-numpy", naive_shade)]
     if mesa and _mesa_peer() is not None:
         vs.append(MesaVariant(_mesa_peer()))
+    if names:
+        unknown = set(names) - {v.name for v in vs}
+        if unknown:
+            raise ValueError(f"--variants: unknown {', '.join(sorted(unknown))}; "
+                             f"available: {', '.join(v.name for v in vs)}")
+        vs = [v for v in vs if v.name in names or v.name == "reference-f64"]
     return vs

@@ -139,7 +139,7 @@ def _pack(plan, k, dt, fused):
     Kc = np.zeros(K.N_KC, dt)
     Kc[K.KC_ONE], Kc[K.KC_FMAX], Kc[K.KC_LO], Kc[K.KC_HI] = 1.0, FACTOR_MAX, lo, hi2
     Kc[K.KC_BOUNDARY] = _BOUNDARY[dt]
-    Kc[K.KC_NMAX] = 1.0 + 1e-6
+    Kc[K.KC_NMAX] = 4.0              # |n|^2 above: recomputed in float64 (saturation rules)
     with np.errstate(over="ignore"):
         LCc = LC.astype(dt)
     return dict(LF=LF, LC=LC, LCc=LCc, G=G, S=S, Sc=S.astype(dt), T0=T0, TD=TD, TK=TK,
@@ -198,6 +198,17 @@ def shade_compiled(plan, k, V, n, colors, out, dt, block_fn):
     if not fused:
         block_fn(Fout)
     return out
+
+
+def scratch_bytes(plan):
+    """Bytes of the kernel's per-task scratch (numba allocates it, tracemalloc cannot see
+    it) times the tasks that can run at once: O(block), whatever N is."""
+    K = _kernels()
+    item = np.dtype(plan.dtype).itemsize
+    nf = sum(1 + 2 * len(plan.sides) for _ in plan.lights) + 1
+    rows = K.N_W + nf + 6 * len(plan.sides)
+    _pool()
+    return rows * K.BLOCK * item * _STATE["threads"]
 
 
 # -- compile time ---------------------------------------------------------------------------

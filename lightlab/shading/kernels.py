@@ -115,294 +115,316 @@ def pow_poly_low(x, s):
     return _exp2(s * (e + ln * _LOG2E), False)
 
 
-def _pow_rows(x, out, b, s, mode, t0, td, tk):
-    """out[:b] = x[:b]^s for x >= 0, s > 0, in the chosen mode (see the overloads)."""
+def _pow_rows(W, xo, oo, b, s, mode, t0, td, tk):
+    """W[oo:oo+b] = W[xo:xo+b]^s for x >= 0, s > 0, in the chosen mode (overloads below).
+    Rows are offsets into one flat scratch array: no views (no reference counting) per block."""
 
 
 @overload(_pow_rows, jit_options=OPTS)
-def _pow_rows_impl(x, out, b, s, mode, t0, td, tk):
-    if x.dtype == types.float32:
-        def impl32(x, out, b, s, mode, t0, td, tk):
+def _pow_rows_impl(W, xo, oo, b, s, mode, t0, td, tk):
+    if W.dtype == types.float32:
+        def impl32(W, xo, oo, b, s, mode, t0, td, tk):
+            xo, oo = max(xo, 0), max(oo, 0)     # non-negative: no wraparound, so loops vectorise
             s = np.float32(s)
             k = int(s)
-            if s == k and 1 <= k <= 16 and mode != 3:    # small integer: multiplies, exact
-                _int_pow(x, out, b, k)
-                return
-            if mode == 1:
+            if s == k and 1 <= k <= 16 and mode != 3:    # small integer: multiplies
+                _int_pow(W, xo, oo, b, k)
+            elif mode == 1:
                 for j in range(b):
-                    out[j] = pow_poly_high(x[j], s)
+                    W[oo + j] = pow_poly_high(W[xo + j], s)
             elif mode == 2:
                 for j in range(b):
-                    out[j] = pow_poly_low(x[j], s)
+                    W[oo + j] = pow_poly_low(W[xo + j], s)
             elif mode == 3:
-                _table_pow(x, out, b, t0, td, tk)
-            else:
+                _table_pow(W, xo, oo, b, t0, td, tk)
+            else:                                        # exact: scalar libm pow
                 s64 = np.float64(s)
                 for j in range(b):
-                    v = np.float32(math.pow(np.float64(x[j]), s64))
-                    out[j] = _F0 if v < np.float32(2.0 ** -100) else v
+                    v = np.float32(min(math.pow(np.float64(W[xo + j]), s64), 3e38))
+                    W[oo + j] = _F0 if v < np.float32(2.0 ** -100) else v
         return impl32
 
-    def impl64(x, out, b, s, mode, t0, td, tk):
+    def impl64(W, xo, oo, b, s, mode, t0, td, tk):
+        xo, oo = max(xo, 0), max(oo, 0)
         if mode == 3:
-            _table_pow(x, out, b, t0, td, tk)
+            _table_pow(W, xo, oo, b, t0, td, tk)
             return
         for j in range(b):
-            out[j] = math.pow(x[j], s)
+            W[oo + j] = min(math.pow(W[xo + j], s), 1.7976931348623157e308)
     return impl64
 
 
 @njit(**OPTS)
 def power_rows(x, out, b, s, mode, t0, td, tk):
-    """_pow_rows callable from Python (the tests, the bench's findings)."""
-    _pow_rows(x, out, b, s, mode, t0, td, tk)
+    """out[:b] = x[:b]^s through _pow_rows (for the tests and `bench`'s power lines)."""
+    W = np.empty(2 * b, x.dtype)
+    W[:b] = x[:b]
+    _pow_rows(W, 0, b, b, s, mode, t0, td, tk)
+    out[:b] = W[b:]
 
 
 @njit(**OPTS)
-def _int_pow(x, out, b, k):
-    """out = x^k (1 <= k <= 16) by k-1 multiplies: exact to k ulps, no flush needed
-    for the spot exponents this serves (x >= cos c_rli)."""
+def _int_pow(W, xo, oo, b, k):
+    """x^k (1 <= k <= 16) by k-1 multiplies, for spot exponents like S3's 4."""
+    xo, oo = max(xo, 0), max(oo, 0)
     for j in range(b):
-        out[j] = x[j]
+        W[oo + j] = W[xo + j]
     for _ in range(k - 1):
         for j in range(b):
-            out[j] *= x[j]
+            W[oo + j] *= W[xo + j]
 
 
 @njit(**OPTS)
-def _table_pow(x, out, b, t0, td, tk):
+def _table_pow(W, xo, oo, b, t0, td, tk):
+    xo, oo = max(xo, 0), max(oo, 0)
     scale, top, flush, zero = tk[0], tk[1], tk[2], tk[3]
     for j in range(b):
-        u = min(x[j] * scale, top)
+        u = min(W[xo + j] * scale, top)
         i = np.int32(u)
         v = t0[i] + td[i] * (u - i)
-        out[j] = zero if v < flush else v
+        W[oo + j] = zero if v < flush else v
 
 
 # -- the block --------------------------------------------------------------------------
-# scratch rows of W
-(X, Y, Z, NX, NY, NZ, EX, EY, EZ, NE, WX, WY, WZ, D, NL, SC, T1, T2, T3, NH, P, GF, GB, BAD,
- N_W) = range(25)
+# Scratch rows: W[ROW * BLOCK + j]. Constant offsets from one base let LLVM prove that
+# rows do not overlap, so the loops vectorise without runtime alias checks.
+(X, Y, Z, NX, NY, NZ, EX, EY, EZ, NE, WX, WY, WZ, D, NL, SC, T1, T2, T3, NH, P, BAD,
+ N_W) = range(23)
+B = BLOCK
+oX, oY, oZ, oNX, oNY, oNZ, oEX, oEY, oEZ, oNE = (r * BLOCK for r in (X, Y, Z, NX, NY, NZ, EX, EY,
+                                                                       EZ, NE))
+oWX, oWY, oWZ, oD, oNL, oSC, oT1, oT2, oT3, oNH, oP, oBAD = (
+    r * BLOCK for r in (WX, WY, WZ, D, NL, SC, T1, T2, T3, NH, P, BAD))
 
 
 @njit(**OPTS)
 def _load(V, n, s, b, W, G, Kc):
-    x, y, z, nx, ny, nz, bad = W[X * BLOCK:(X + 1) * BLOCK], W[Y * BLOCK:(Y + 1) * BLOCK], W[Z * BLOCK:(Z + 1) * BLOCK], W[NX * BLOCK:(NX + 1) * BLOCK], W[NY * BLOCK:(NY + 1) * BLOCK], W[NZ * BLOCK:(NZ + 1) * BLOCK], W[BAD * BLOCK:(BAD + 1) * BLOCK]
+    # Indexes known non-negative (max(., 0)) skip numba's negative-index wraparound,
+    # which would otherwise keep these loops scalar.
+    s = max(s, 0)
     one, zero = Kc[KC_ONE], Kc[KC_ZERO]
     if V.shape[1] == 4:
         for j in range(b):
             w = V[s + j, 3]
-            W[X * BLOCK + j] = V[s + j, 0] / w
-            W[Y * BLOCK + j] = V[s + j, 1] / w
-            W[Z * BLOCK + j] = V[s + j, 2] / w
+            W[oX + j] = V[s + j, 0] / w
+            W[oY + j] = V[s + j, 1] / w
+            W[oZ + j] = V[s + j, 2] / w
     else:
         for j in range(b):
-            W[X * BLOCK + j] = V[s + j, 0]
-            W[Y * BLOCK + j] = V[s + j, 1]
-            W[Z * BLOCK + j] = V[s + j, 2]
+            W[oX + j] = V[s + j, 0]
+            W[oY + j] = V[s + j, 1]
+            W[oZ + j] = V[s + j, 2]
     for j in range(b):
-        W[NX * BLOCK + j] = n[s + j, 0]
-        W[NY * BLOCK + j] = n[s + j, 1]
-        W[NZ * BLOCK + j] = n[s + j, 2]
+        W[oNX + j] = n[s + j, 0]
+        W[oNY + j] = n[s + j, 1]
+        W[oNZ + j] = n[s + j, 2]
     lo, hi, nmax = Kc[KC_LO], Kc[KC_HI], Kc[KC_NMAX]
     if G[NORMALIZE]:
         for j in range(b):
-            q = W[NX * BLOCK + j] * W[NX * BLOCK + j] + W[NY * BLOCK + j] * W[NY * BLOCK + j] + W[NZ * BLOCK + j] * W[NZ * BLOCK + j]
-            W[BAD * BLOCK + j] = zero if (q >= lo) & (q <= hi) else one
-            r = one / np.sqrt(q)
-            W[NX * BLOCK + j] *= r
-            W[NY * BLOCK + j] *= r
-            W[NZ * BLOCK + j] *= r
-    else:                                    # |n| > 1: saturation needs the reference's rules
-        for j in range(b):
-            q = W[NX * BLOCK + j] * W[NX * BLOCK + j] + W[NY * BLOCK + j] * W[NY * BLOCK + j] + W[NZ * BLOCK + j] * W[NZ * BLOCK + j]
-            W[BAD * BLOCK + j] = zero if q <= nmax else one
-    if G[NEEDS_EYE]:
-        ex, ey, ez, ne = W[EX * BLOCK:(EX + 1) * BLOCK], W[EY * BLOCK:(EY + 1) * BLOCK], W[EZ * BLOCK:(EZ + 1) * BLOCK], W[NE * BLOCK:(NE + 1) * BLOCK]
-        for j in range(b):
-            a, c, d = -W[X * BLOCK + j], -W[Y * BLOCK + j], -W[Z * BLOCK + j]
+            a, c, d = W[oNX + j], W[oNY + j], W[oNZ + j]
             q = a * a + c * c + d * d
-            W[BAD * BLOCK + j] = W[BAD * BLOCK + j] if (q >= lo) & (q <= hi) else one     # V at the eye, or extreme
+            W[oBAD + j] = zero if (q >= lo) & (q <= hi) else one
             r = one / np.sqrt(q)
-            W[EX * BLOCK + j] = a * r
-            W[EY * BLOCK + j] = c * r
-            W[EZ * BLOCK + j] = d * r
-            W[NE * BLOCK + j] = W[NX * BLOCK + j] * W[EX * BLOCK + j] + W[NY * BLOCK + j] * W[EY * BLOCK + j] + W[NZ * BLOCK + j] * W[EZ * BLOCK + j]
+            W[oNX + j] = a * r
+            W[oNY + j] = c * r
+            W[oNZ + j] = d * r
+    else:                        # |n| > 2: the reference's saturation rules, in float64
+        for j in range(b):
+            a, c, d = W[oNX + j], W[oNY + j], W[oNZ + j]
+            q = a * a + c * c + d * d
+            W[oBAD + j] = zero if q <= nmax else one
+    if G[NEEDS_EYE]:
+        for j in range(b):
+            a, c, d = -W[oX + j], -W[oY + j], -W[oZ + j]
+            q = a * a + c * c + d * d
+            W[oBAD + j] = W[oBAD + j] if (q >= lo) & (q <= hi) else one   # V at the eye
+            r = one / np.sqrt(q)
+            a, c, d = a * r, c * r, d * r
+            W[oEX + j] = a
+            W[oEY + j] = c
+            W[oEZ + j] = d
+            W[oNE + j] = W[oNX + j] * a + W[oNY + j] * c + W[oNZ + j] * d
 
 
 @njit(**OPTS)
 def _light(jl, b, W, F, LF, LCc, G, Sc, T0, TD, TK, Kc, Fout, s, keep):
+    """Light jl's factor rows into F (flat, row r at r * BLOCK): att*spot, the diffuse
+    (n (.) VP^) att spot and specular f (n (.) h^)^s att spot per side."""
     f = LF[jl]
-    c = LCc[jl]
     one, zero, fmax = Kc[KC_ONE], Kc[KC_ZERO], Kc[KC_FMAX]
     lo, hi, bnd = Kc[KC_LO], Kc[KC_HI], Kc[KC_BOUNDARY]
-    x, y, z, nx, ny, nz = W[X * BLOCK:(X + 1) * BLOCK], W[Y * BLOCK:(Y + 1) * BLOCK], W[Z * BLOCK:(Z + 1) * BLOCK], W[NX * BLOCK:(NX + 1) * BLOCK], W[NY * BLOCK:(NY + 1) * BLOCK], W[NZ * BLOCK:(NZ + 1) * BLOCK]
-    lx, ly, lz, d, nl, sc, bad = W[WX * BLOCK:(WX + 1) * BLOCK], W[WY * BLOCK:(WY + 1) * BLOCK], W[WZ * BLOCK:(WZ + 1) * BLOCK], W[D * BLOCK:(D + 1) * BLOCK], W[NL * BLOCK:(NL + 1) * BLOCK], W[SC * BLOCK:(SC + 1) * BLOCK], W[BAD * BLOCK:(BAD + 1) * BLOCK]
     mode = G[POW_MODE]
+    nfact = G[NFACT]
     directional = f[DIRECTIONAL] != 0
     if directional:
-        Lx, Ly, Lz = c[LX], c[LY], c[LZ]
+        Lx, Ly, Lz = LCc[jl, LX], LCc[jl, LY], LCc[jl, LZ]
         for j in range(b):
-            W[NL * BLOCK + j] = W[NX * BLOCK + j] * Lx + W[NY * BLOCK + j] * Ly + W[NZ * BLOCK + j] * Lz
-            W[WX * BLOCK + j] = Lx
-            W[WY * BLOCK + j] = Ly
-            W[WZ * BLOCK + j] = Lz
+            W[oNL + j] = W[oNX + j] * Lx + W[oNY + j] * Ly + W[oNZ + j] * Lz
+            W[oWX + j] = Lx
+            W[oWY + j] = Ly
+            W[oWZ + j] = Lz
     else:
-        Px, Py, Pz = c[PX], c[PY], c[PZ]
+        Px, Py, Pz = LCc[jl, PX], LCc[jl, PY], LCc[jl, PZ]
         far = one if f[FAR] else zero
         for j in range(b):
-            a, e, g = Px - W[X * BLOCK + j], Py - W[Y * BLOCK + j], Pz - W[Z * BLOCK + j]
+            a, e, g = Px - W[oX + j], Py - W[oY + j], Pz - W[oZ + j]
             q = a * a + e * e + g * g
-            W[BAD * BLOCK + j] = max(W[BAD * BLOCK + j], far) if (q >= lo) & (q <= hi) else one   # at the light, extreme
+            ok = (q >= lo) & (q <= hi)               # else: at the light, or extreme
+            W[oBAD + j] = max(W[oBAD + j], far) if ok else one
             dd = np.sqrt(q)
             r = one / dd
-            W[D * BLOCK + j] = dd
-            W[WX * BLOCK + j] = a * r
-            W[WY * BLOCK + j] = e * r
-            W[WZ * BLOCK + j] = g * r
-            W[NL * BLOCK + j] = W[NX * BLOCK + j] * W[WX * BLOCK + j] + W[NY * BLOCK + j] * W[WY * BLOCK + j] + W[NZ * BLOCK + j] * W[WZ * BLOCK + j]
-    # att_i * spot_i
+            a, e, g = a * r, e * r, g * r
+            W[oD + j] = dd
+            W[oWX + j] = a
+            W[oWY + j] = e
+            W[oWZ + j] = g
+            W[oNL + j] = W[oNX + j] * a + W[oNY + j] * e + W[oNZ + j] * g
+    # att_i (then times spot_i)
     if f[ATT_DISTANCE]:
-        k0, k1, k2 = c[K0], c[K1], c[K2]
+        k0, k1, k2 = LCc[jl, K0], LCc[jl, K1], LCc[jl, K2]
         for j in range(b):
-            W[SC * BLOCK + j] = min(one / (k0 + W[D * BLOCK + j] * (k1 + k2 * W[D * BLOCK + j])), fmax)
+            dd = W[oD + j]
+            W[oSC + j] = min(one / (k0 + dd * (k1 + k2 * dd)), fmax)
     else:
-        a = c[ATT_CONST] if not directional else one
+        a = one if directional else LCc[jl, ATT_CONST]
         for j in range(b):
-            W[SC * BLOCK + j] = a
+            W[oSC + j] = a
     if keep:
         for j in range(b):
-            Fout[NFACT_ROWS(G) + 2 * jl, s + j] = W[SC * BLOCK + j]
+            Fout[nfact + 2 * jl, s + j] = W[oSC + j]
     spot_mode = f[SPOT_MODE]
     if spot_mode == 2:
-        sx, sp = W[T1 * BLOCK:(T1 + 1) * BLOCK], W[P * BLOCK:(P + 1) * BLOCK]
-        Sx, Sy, Sz, cc = c[SDX], c[SDY], c[SDZ], c[COS_CUT]
+        Sx, Sy, Sz, cc = LCc[jl, SDX], LCc[jl, SDY], LCc[jl, SDZ], LCc[jl, COS_CUT]
         edge = zero if f[CUTOFF90] else cc
         for j in range(b):
-            v = -(W[WX * BLOCK + j] * Sx + W[WY * BLOCK + j] * Sy + W[WZ * BLOCK + j] * Sz)
-            W[BAD * BLOCK + j] = one if abs(v - edge) <= bnd else W[BAD * BLOCK + j]
-            W[T1 * BLOCK + j] = max(v, zero)
+            v = -(W[oWX + j] * Sx + W[oWY + j] * Sy + W[oWZ + j] * Sz)
+            W[oBAD + j] = one if abs(v - edge) <= bnd else W[oBAD + j]   # the cone edge
+            W[oT1 + j] = v
+            W[oT2 + j] = max(v, zero)
         if f[SPOT_POWER]:
-            _pow_rows(sx, sp, b, c[SPOT_EXP], 1 if mode == 3 else mode, T0[0], TD[0], TK[0])
+            _pow_rows(W, oT2, oP, b, LCc[jl, SPOT_EXP], 1 if mode == 3 else mode,
+                      T0[0], TD[0], TK[0])
         else:
             for j in range(b):
-                W[P * BLOCK + j] = one
+                W[oP + j] = one
         if f[CUTOFF90]:
             for j in range(b):
-                W[P * BLOCK + j] = W[P * BLOCK + j] if W[T1 * BLOCK + j] > zero else zero
-                W[SC * BLOCK + j] *= W[P * BLOCK + j]
+                sp = W[oP + j] if W[oT1 + j] > zero else zero
+                W[oP + j] = sp
+                W[oSC + j] *= sp
         else:
             for j in range(b):
-                v = -(W[WX * BLOCK + j] * Sx + W[WY * BLOCK + j] * Sy + W[WZ * BLOCK + j] * Sz)
-                W[P * BLOCK + j] = W[P * BLOCK + j] if v >= cc else zero
-                W[SC * BLOCK + j] *= W[P * BLOCK + j]
+                sp = W[oP + j] if W[oT1 + j] >= cc else zero
+                W[oP + j] = sp
+                W[oSC + j] *= sp
         if keep:
             for j in range(b):
-                Fout[NFACT_ROWS(G) + 2 * jl + 1, s + j] = W[P * BLOCK + j]
+                Fout[nfact + 2 * jl + 1, s + j] = W[oP + j]
     elif spot_mode == 1:
-        k = c[SC_CONST]
+        k = LCc[jl, SC_CONST]
         for j in range(b):
-            W[SC * BLOCK + j] = k
+            W[oSC + j] = k
         if keep:
             for j in range(b):
-                Fout[NFACT_ROWS(G) + 2 * jl + 1, s + j] = c[SPOT_CONST]
+                Fout[nfact + 2 * jl + 1, s + j] = LCc[jl, SPOT_CONST]
     elif keep:
         for j in range(b):
-            Fout[NFACT_ROWS(G) + 2 * jl + 1, s + j] = one
+            Fout[nfact + 2 * jl + 1, s + j] = one
     # factor rows
     if f[R_AMB] >= 0:
-        r = F[f[R_AMB]]
+        o = max(f[R_AMB] * B, 0)
         for j in range(b):
-            r[j] = W[SC * BLOCK + j]
+            F[o + j] = W[oSC + j]
     if f[R_DIF0] >= 0:
-        r = F[f[R_DIF0]]
+        o = max(f[R_DIF0] * B, 0)
         for j in range(b):
-            r[j] = min(max(W[NL * BLOCK + j], zero) * W[SC * BLOCK + j], fmax)
+            F[o + j] = min(max(W[oNL + j], zero) * W[oSC + j], fmax)
     if f[R_DIF1] >= 0:
-        r = F[f[R_DIF1]]
+        o = max(f[R_DIF1] * B, 0)
         for j in range(b):
-            r[j] = min(max(-W[NL * BLOCK + j], zero) * W[SC * BLOCK + j], fmax)
+            F[o + j] = min(max(-W[oNL + j], zero) * W[oSC + j], fmax)
     if f[R_SPE0] < 0 and f[R_SPE1] < 0:
         return
-    manpage = G[MANPAGE] != 0
-    if f[H_ZERO]:
+    if f[H_ZERO]:                                    # h_i = 0: no specular anywhere
         for rr in (f[R_SPE0], f[R_SPE1]):
             if rr >= 0:
-                F[rr, :b] = zero
+                F[rr * B:rr * B + b] = zero
         return
-    nh = W[NH * BLOCK:(NH + 1) * BLOCK]
-    if not manpage:
-        for j in range(b):
-            W[BAD * BLOCK + j] = one if abs(W[NL * BLOCK + j]) <= bnd else W[BAD * BLOCK + j]        # f_i decided in float64
-    if manpage:
-        if G[LOCAL_VIEWER]:
-            ex, ey, ez = W[EX * BLOCK:(EX + 1) * BLOCK], W[EY * BLOCK:(EY + 1) * BLOCK], W[EZ * BLOCK:(EZ + 1) * BLOCK]
-            for j in range(b):
-                W[NH * BLOCK + j] = W[EX * BLOCK + j] * W[WX * BLOCK + j] + W[EY * BLOCK + j] * W[WY * BLOCK + j] + W[EZ * BLOCK + j] * W[WZ * BLOCK + j]
-        else:
-            for j in range(b):
-                W[NH * BLOCK + j] = W[WZ * BLOCK + j]
-    elif directional and not G[LOCAL_VIEWER]:
-        hx, hy, hz = c[HX], c[HY], c[HZ]
-        for j in range(b):
-            W[NH * BLOCK + j] = W[NX * BLOCK + j] * hx + W[NY * BLOCK + j] * hy + W[NZ * BLOCK + j] * hz
-    elif G[LOCAL_VIEWER]:
-        ex, ey, ez, ne = W[EX * BLOCK:(EX + 1) * BLOCK], W[EY * BLOCK:(EY + 1) * BLOCK], W[EZ * BLOCK:(EZ + 1) * BLOCK], W[NE * BLOCK:(NE + 1) * BLOCK]
-        for j in range(b):
-            a, e, g = W[WX * BLOCK + j] + W[EX * BLOCK + j], W[WY * BLOCK + j] + W[EY * BLOCK + j], W[WZ * BLOCK + j] + W[EZ * BLOCK + j]
-            q = a * a + e * e + g * g
-            W[BAD * BLOCK + j] = W[BAD * BLOCK + j] if q >= lo else one                  # |h| = 0 or tiny
-            W[NH * BLOCK + j] = (W[NL * BLOCK + j] + W[NE * BLOCK + j]) / np.sqrt(q)
-    else:
-        for j in range(b):
-            a, e, g = W[WX * BLOCK + j], W[WY * BLOCK + j], W[WZ * BLOCK + j] + one
-            q = a * a + e * e + g * g
-            W[BAD * BLOCK + j] = W[BAD * BLOCK + j] if q >= lo else one
-            W[NH * BLOCK + j] = (W[NL * BLOCK + j] + W[NZ * BLOCK + j]) / np.sqrt(q)
-    # per side: u = f_i (n (.) h^), then u^s, times att * spot
-    u, p = W[T2 * BLOCK:(T2 + 1) * BLOCK], W[T3 * BLOCK:(T3 + 1) * BLOCK]
+    manpage = G[MANPAGE] != 0
+    _half_dot(b, W, LCc, jl, G, Kc, directional, manpage)
     nsides = G[NSIDES]
     if (not manpage and nsides == 2 and G[SAME_SHININESS] and Sc[0] != 0
             and f[R_SPE0] >= 0 and f[R_SPE1] >= 0):
-        # front and back gates exclude each other: one power serves both sides
+        # the front and back gates exclude each other: one power serves both sides
         for j in range(b):
-            v = W[NH * BLOCK + j] if W[NL * BLOCK + j] > zero else -W[NH * BLOCK + j]
-            W[T2 * BLOCK + j] = max(v, zero) if W[NL * BLOCK + j] != zero else zero
-        _pow_rows(u, p, b, Sc[0], mode, T0[0], TD[0], TK[0])
-        r0, r1 = F[f[R_SPE0]], F[f[R_SPE1]]
+            nl = W[oNL + j]
+            v = W[oNH + j] if nl > zero else -W[oNH + j]
+            W[oT2 + j] = max(v, zero) if nl != zero else zero
+        _pow_rows(W, oT2, oT3, b, Sc[0], mode, T0[0], TD[0], TK[0])
+        o0, o1 = max(f[R_SPE0] * B, 0), max(f[R_SPE1] * B, 0)
         for j in range(b):
-            v = min(W[T3 * BLOCK + j] * W[SC * BLOCK + j], fmax)
-            r0[j] = v if W[NL * BLOCK + j] > zero else zero
-            r1[j] = v if W[NL * BLOCK + j] < zero else zero
+            v = min(W[oT3 + j] * W[oSC + j], fmax)
+            nl = W[oNL + j]
+            F[o0 + j] = v if nl > zero else zero
+            F[o1 + j] = v if nl < zero else zero
         return
     for si in range(nsides):
         rr = f[R_SPE0] if si == 0 else f[R_SPE1]
         if rr < 0:
             continue
-        sgn = one if si == 0 else -one
+        sg = one if si == 0 else -one
         sh = Sc[si]
-        r = F[rr]
-        for j in range(b):
-            if manpage:
-                W[T2 * BLOCK + j] = max(W[NH * BLOCK + j], zero)
-            else:
-                gate = one if sgn * W[NL * BLOCK + j] > zero else zero
-                W[T2 * BLOCK + j] = max(sgn * W[NH * BLOCK + j], zero) * gate
-        if sh == 0:
+        if manpage:
             for j in range(b):
-                if manpage:
-                    W[T3 * BLOCK + j] = one
-                else:
-                    W[T3 * BLOCK + j] = one if sgn * W[NL * BLOCK + j] > zero else zero
+                W[oT2 + j] = max(W[oNH + j], zero)
         else:
-            _pow_rows(u, p, b, sh, mode, T0[si], TD[si], TK[si])
+            for j in range(b):
+                gate = one if sg * W[oNL + j] > zero else zero
+                W[oT2 + j] = max(sg * W[oNH + j], zero) * gate
+        if sh == 0:
+            if manpage:
+                for j in range(b):
+                    W[oT3 + j] = one
+            else:
+                for j in range(b):
+                    W[oT3 + j] = one if sg * W[oNL + j] > zero else zero
+        else:
+            _pow_rows(W, oT2, oT3, b, sh, mode, T0[si], TD[si], TK[si])
+        o = max(rr * B, 0)
         for j in range(b):
-            r[j] = min(W[T3 * BLOCK + j] * W[SC * BLOCK + j], fmax)
+            F[o + j] = min(W[oT3 + j] * W[oSC + j], fmax)
 
 
 @njit(**OPTS)
-def NFACT_ROWS(G):
-    return G[NFACT]
+def _half_dot(b, W, LCc, jl, G, Kc, directional, manpage):
+    """W[NH] = n . h^_i (front sign; the man page's form: e . VP^ or VP^_z)."""
+    one, lo, bnd = Kc[KC_ONE], Kc[KC_LO], Kc[KC_BOUNDARY]
+    if not manpage:
+        for j in range(b):                   # f_i next to n.VP = 0: decided in float64
+            W[oBAD + j] = one if abs(W[oNL + j]) <= bnd else W[oBAD + j]
+    if manpage:
+        if G[LOCAL_VIEWER]:
+            for j in range(b):
+                W[oNH + j] = W[oEX + j] * W[oWX + j] + W[oEY + j] * W[oWY + j] + W[oEZ + j] * W[oWZ + j]
+        else:
+            for j in range(b):
+                W[oNH + j] = W[oWZ + j]
+    elif directional and not G[LOCAL_VIEWER]:
+        hx, hy, hz = LCc[jl, HX], LCc[jl, HY], LCc[jl, HZ]
+        for j in range(b):
+            W[oNH + j] = W[oNX + j] * hx + W[oNY + j] * hy + W[oNZ + j] * hz
+    elif G[LOCAL_VIEWER]:
+        for j in range(b):
+            a, e, g = W[oWX + j] + W[oEX + j], W[oWY + j] + W[oEY + j], W[oWZ + j] + W[oEZ + j]
+            q = a * a + e * e + g * g
+            W[oBAD + j] = W[oBAD + j] if q >= lo else one          # |h| = 0 or tiny
+            W[oNH + j] = (W[oNL + j] + W[oNE + j]) / np.sqrt(q)
+    else:
+        for j in range(b):
+            a, e, g = W[oWX + j], W[oWY + j], W[oWZ + j] + one
+            q = a * a + e * e + g * g
+            W[oBAD + j] = W[oBAD + j] if q >= lo else one
+            W[oNH + j] = (W[oNL + j] + W[oNZ + j]) / np.sqrt(q)
 
 
 # -- float64 per-vertex recomputation (the reference's arithmetic) ------------------------
@@ -488,38 +510,43 @@ def _vertex64(i, V, n, LF, LC, G, S, F, col, Fout, keep):
 # -- accumulate and finish ---------------------------------------------------------------
 @njit(**OPTS)
 def _finish(s, b, F, ACC, NZR, NZK, NZV, C0, FIN, G, front, back, Kc):
+    """acc = c0 + Pm @ F (Pm's non-zero entries), then clamp and write RGBA or indexes."""
     one, zero = Kc[KC_ONE], Kc[KC_ZERO]
-    for r in range(ACC.shape[0]):
-        a, c0 = ACC[r], C0[r]
+    s = max(s, 0)
+    for r in range(C0.shape[0]):
+        c0, o = C0[r], r * B
         for j in range(b):
-            a[j] = c0
+            ACC[o + j] = c0
     for e in range(NZR.shape[0]):
-        a, fr, v = ACC[NZR[e]], F[NZK[e]], NZV[e]
+        o, fo, v = max(NZR[e] * B, 0), max(NZK[e] * B, 0), NZV[e]
         for j in range(b):
-            a[j] += v * fr[j]
+            ACC[o + j] += v * F[fo + j]
     for si in range(G[NSIDES]):
         out = front if si == 0 else back
         if G[INDEX_MODE]:
-            dd, sp = ACC[2 * si], ACC[2 * si + 1]
+            o = 2 * si * B
             a_m, d_m, s_m = FIN[si, 0], FIN[si, 1], FIN[si, 2]
             for j in range(b):
-                s1 = min(sp[j], one)
-                cidx = (one - s1) * dd[j] * (d_m - a_m) + a_m + s1 * (s_m - a_m)
+                s1 = min(ACC[o + B + j], one)
+                cidx = (one - s1) * ACC[o + j] * (d_m - a_m) + a_m + s1 * (s_m - a_m)
                 out[s + j, 0] = min(cidx, s_m)
             continue
-        base = si * (6 if G[SEPARATE] else 3)
-        for ch in range(3):
-            a = ACC[base + ch]
-            if G[SEPARATE]:
-                a2 = ACC[base + 3 + ch]
-                for j in range(b):
-                    out[s + j, ch] = min(min(max(a[j], zero), one) + min(max(a2[j], zero), one), one)
-            else:
-                for j in range(b):
-                    out[s + j, ch] = min(max(a[j], zero), one)
         alpha = FIN[si, 0]
-        for j in range(b):
-            out[s + j, 3] = alpha
+        if G[SEPARATE]:
+            o = 6 * si * B
+            for j in range(b):
+                for ch in range(3):
+                    p = min(max(ACC[o + ch * B + j], zero), one)
+                    q = min(max(ACC[o + (ch + 3) * B + j], zero), one)
+                    out[s + j, ch] = min(p + q, one)
+                out[s + j, 3] = alpha
+        else:
+            o = 3 * si * B
+            for j in range(b):                   # one pass writes whole RGBA rows
+                out[s + j, 0] = min(max(ACC[o + j], zero), one)
+                out[s + j, 1] = min(max(ACC[o + B + j], zero), one)
+                out[s + j, 2] = min(max(ACC[o + 2 * B + j], zero), one)
+                out[s + j, 3] = alpha
 
 
 @njit(**OPTS)
@@ -529,32 +556,30 @@ def run(cstart, cend, V, n, LF, LC, LCc, G, S, Sc, T0, TD, TK, NZR, NZK, NZV, C0
     only (every factor row, and att/spot per light when G[KEEP_TERMS], into Fout (rows, N)).
     Releases the GIL: the caller runs ranges on all cores."""
     K = max(G[NFACT], 1)
-    nacc = C0.shape[0]
     keep = G[KEEP_TERMS] != 0
     fused = G[FUSED] != 0
-    if True:
-        W = np.zeros(N_W * BLOCK, dtype=front.dtype)
-        F = np.zeros((K, BLOCK), dtype=front.dtype)
-        ACC = np.empty((max(nacc, 1), BLOCK), dtype=front.dtype)
-        F64 = np.zeros((K, 1), dtype=np.float64)
-        for s in range(cstart, cend, BLOCK):
-            b = min(BLOCK, cend - s)
-            _load(V, n, s, b, W, G, Kc)
-            for jl in range(LF.shape[0]):
-                _light(jl, b, W, F, LF, LCc, G, Sc, T0, TD, TK, Kc, Fout, s, keep)
-            bad = W[BAD * BLOCK:(BAD + 1) * BLOCK]
-            nbad = 0
+    W = np.zeros(N_W * B, dtype=front.dtype)
+    F = np.zeros(K * B, dtype=front.dtype)
+    ACC = np.empty(max(C0.shape[0], 1) * B, dtype=front.dtype)
+    F64 = np.zeros((K, 1), dtype=np.float64)
+    for s in range(cstart, cend, B):
+        b = min(B, cend - s)
+        _load(V, n, s, b, W, G, Kc)
+        for jl in range(LF.shape[0]):
+            _light(jl, b, W, F, LF, LCc, G, Sc, T0, TD, TK, Kc, Fout, s, keep)
+        nbad = 0
+        for j in range(b):
+            nbad += 1 if W[oBAD + j] != 0 else 0
+        if nbad:                                  # flagged: the float64 reference arithmetic
             for j in range(b):
-                nbad += 1 if W[BAD * BLOCK + j] != 0 else 0
-            if nbad:
+                if W[oBAD + j] != 0:
+                    _vertex64(s + j, V, n, LF, LC, G, S, F64, 0, Fout, keep)
+                    for r in range(G[NFACT]):
+                        F[r * B + j] = F64[r, 0]
+        if fused:
+            _finish(s, b, F, ACC, NZR, NZK, NZV, C0, FIN, G, front, back, Kc)
+        else:
+            s0 = max(s, 0)
+            for r in range(G[NFACT]):
                 for j in range(b):
-                    if W[BAD * BLOCK + j] != 0:
-                        _vertex64(s + j, V, n, LF, LC, G, S, F64, 0, Fout, keep)
-                        for r in range(G[NFACT]):
-                            F[r, j] = F64[r, 0]
-            if fused:
-                _finish(s, b, F, ACC, NZR, NZK, NZV, C0, FIN, G, front, back, Kc)
-            else:
-                for r in range(G[NFACT]):
-                    for j in range(b):
-                        Fout[r, s + j] = F[r, j]
+                    Fout[r, s0 + j] = F[r * B + j]
