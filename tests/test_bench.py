@@ -18,7 +18,30 @@ def test_bench_rows_have_the_documented_fields(tmp_path):
     assert by["S1", "lightlab-f64"]["max_abs_err"] <= 1e-12
     assert by["S1", "lightlab-f32"]["max_abs_err"] <= 3e-5
     assert by["S1", "lightlab-f32-table256"]["max_abs_err"] > by["S1", "lightlab-f32"]["max_abs_err"]
+    assert by["S1", "numpy-f32-table256"]["max_abs_err"] > by["S1", "numpy-f32"]["max_abs_err"]
+    assert by["S1", "lightlab-f32-poly-low"]["max_abs_err"] > by["S1", "lightlab-f32"]["max_abs_err"]
+    assert by["S1", "numpy-f32"]["max_abs_err"] <= 3e-5 and by["S4", "numpy-f64"]["max_abs_err"] <= 1e-9
+    assert by["S1", "reference-f64"]["runs"] == 1 and by["S1", "lightlab-f32"]["runs"] == 5
     json.dumps(rows)
+
+
+def test_frontier_marks_dominated_points():
+    from lightlab.bench.report import frontier
+    rows = [{"scene": "S1", "variant": v, "vertices": 10, "max_abs_err": e, "mverts_per_s": m}
+            for v, e, m in (("lightlab-f32-exact", 1e-6, 10.0), ("lightlab-f32", 1e-6, 20.0),
+                            ("lightlab-f32-poly-low", 1e-4, 30.0),
+                            ("lightlab-f32-table256", 1e-3, 25.0))]
+    got = {v: d for v, _, _, d in frontier(rows, "S1", 10)}
+    assert got == {"lightlab-f32": None, "lightlab-f32-exact": "lightlab-f32",
+                   "lightlab-f32-poly-low": None, "lightlab-f32-table256": "lightlab-f32-poly-low"}
+
+
+def test_variants_option_filters_and_rejects_unknown_names(capsys):
+    from lightlab.cli import main
+    rows = run.bench(["S2"], [500], mesa=False, progress=False, names=["numpy-f32"])
+    assert [r["variant"] for r in rows] == ["reference-f64", "numpy-f32"]
+    assert main(["bench", "--sizes", "1k", "--variants", "gpu-f16", "--no-mesa"]) == 2
+    assert "--variants: unknown gpu-f16" in capsys.readouterr().err
 
 
 def test_naive_peer_is_a_correct_transcription():

@@ -70,6 +70,8 @@ def run(args) -> int:
     if not (0 <= args.port <= 65535):
         print(f"lightlab serve: --port must be in 0..65535 (got {args.port})", file=sys.stderr)
         return 2
+    from lightlab.shading import compiled
+    compiled.warm_up(background=True)   # compile or load the kernels while the app starts
     from lightlab.app import classroom, files
     if getattr(args, "classroom", False):
         if not is_loopback(args.host):

@@ -60,7 +60,7 @@ def ui_sphere_inputs():
     return scene.eye_state(), p, n
 
 
-def ui_sphere_ms(runs=21):
+def ui_sphere_ms(runs=7):
     """Median ms of lightlab.shade on the --ui sphere per evaluator (float32, as the app)."""
     from lightlab.bench.run import median_seconds
     from lightlab.shading import compiled, shade
@@ -73,13 +73,16 @@ def ui_sphere_ms(runs=21):
     return out
 
 
-def measure(scene_names):
+def measure(scene_names, compile_time=False):
+    """The --ui sphere's shading when S3 is benched; compile times when asked."""
     from lightlab.shading import compiled
     extra = {"ui_sphere_shade_ms": None, "compile": None,
              "compile_log_this_process": list(compiled.COMPILE_LOG)}
-    try:
-        extra["ui_sphere_shade_ms"] = ui_sphere_ms()
-    except ImportError as e:                    # the app's extra is not installed
-        extra["ui_sphere_shade_ms"] = {"error": str(e)}
-    extra["compile"] = compile_times()
+    if "S3" in scene_names:
+        try:
+            extra["ui_sphere_shade_ms"] = ui_sphere_ms()
+        except ImportError as e:                    # the app's extra is not installed
+            extra["ui_sphere_shade_ms"] = {"error": str(e)}
+    if compile_time:
+        extra["compile"] = compile_times()
     return extra

@@ -42,6 +42,9 @@ def add_arguments(p):
     p.add_argument("--json", metavar="FILE", help="write the rows as JSON")
     p.add_argument("--plot", metavar="FILE.png", help="Mvert/s against max error, log axes")
     p.add_argument("--no-mesa", action="store_true", help="skip the mesa-llvmpipe peer")
+    p.add_argument("--compile-time", action="store_true",
+                   help="also time the compiled kernels' first call in fresh processes "
+                        "(empty numba cache, then its disk cache); implied by --markdown")
     p.add_argument("--variants", nargs="+", metavar="NAME",
                    help="only these variants (reference-f64, the truth, always runs)")
     p.add_argument("--markdown", metavar="FILE.md", help="write the report (table, targets, profile)")
@@ -177,7 +180,7 @@ def run(args) -> int:
         return 2
     wall = time.perf_counter() - t0
     from lightlab.bench import extras
-    extra = extras.measure(args.scenes)
+    extra = extras.measure(args.scenes, compile_time=bool(args.compile_time or args.markdown))
     report = {"machine": machine_info(), "command": "lightlab bench " + " ".join(sys.argv[2:]),
               "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
               "wall_seconds": wall, "mesa": variants.mesa_version(), "rows": rows,

@@ -35,6 +35,9 @@ class Variant:
         return out
 
     def peak_mb(self, call, measure):
+        if self.kernel == "compiled":
+            call()          # untraced warm-up: loading the kernel from numba's cache is not
+                            # the call's memory (compile/load time is reported apart)
         peak = measure(call)
         r = call.box.get("out")
         if self.kernel == "compiled" and r is not None and getattr(r, "plan", None):
