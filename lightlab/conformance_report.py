@@ -298,9 +298,16 @@ def run(args):
     try:
         import OpenGL  # noqa: F401
     except ImportError:
-        print("lightlab conformance needs PyOpenGL: pip install -e '.[test]' "
+        print('lightlab conformance needs PyOpenGL: pip install "lightlab[test]" '
               "(and apt-get install libegl1 libegl-mesa0 libgl1-mesa-dri)", file=sys.stderr)
         return 2
+    if args.out is not None:
+        from lightlab.cliargs import output_file
+        try:
+            output_file(args.out, "--out")
+        except ValueError as e:
+            print(f"lightlab conformance: {e}", file=sys.stderr)
+            return 2
     res = write_report(args.out, progress=lambda m: print(m, file=sys.stderr),
                        n_seeds=args.seeds)
     bad = [c["name"] for c in res["categories"] if c["passed"] != c["total"]]

@@ -29,9 +29,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from lightlab.scene import default_state
-from lightlab.state import MAX_LIGHTS, LightingState, StateError
+from lightlab.state import MAX_LIGHTS, LightingState, StateError, check_schema
 
 FRAMES = ("eye", "world")
+SHADE_MODELS = ("smooth", "flat")
 SCALE_RANGE = (0.05, 10.0)
 APP_SCHEMA = 1
 
@@ -95,7 +96,9 @@ class AppScene:
 
     `state.lights[i].position` / `.spot_direction` are in the coordinates of
     `frames[i]` ("eye" or "world"). `cones[i]` is the spot cutoff the 0..90 slider
-    holds, used when "no spot" (cutoff 180) is switched off again."""
+    holds, used when "no spot" (cutoff 180) is switched off again. `shade_model` "flat"
+    colours each triangle with its provoking (last) vertex's colour (lightlab.shading.flat);
+    `background` is the clear colour pasted or run code set."""
     state: LightingState = field(default_factory=LightingState)
     frames: list = field(default_factory=lambda: ["eye"] * MAX_LIGHTS)
     scale: tuple = (1.0, 1.0, 1.0)
@@ -104,6 +107,8 @@ class AppScene:
     mesh_file: str = ""
     camera: Camera = field(default_factory=Camera)
     cones: list = field(default_factory=lambda: [45.0] * MAX_LIGHTS)
+    shade_model: str = "smooth"            # glShadeModel: "smooth" or "flat"
+    background: tuple | None = None        # glClearColor's RGB; None: the lab's own
 
     # ---- construction -------------------------------------------------------------
     @classmethod
@@ -238,24 +243,29 @@ class AppScene:
             "mesh_file": self.mesh_file,
             "camera": self.camera.to_dict(),
             "cones": list(self.cones),
+            "shade_model": self.shade_model,
         }
+        if self.background is not None:
+            d["app"]["background"] = list(self.background)
         return d
 
     @classmethod
-    def from_dict(cls, d) -> "AppScene":
+    def from_dict(cls, d, notes: list | None = None) -> "AppScene":
         """Load what to_dict wrote, or a plain LightingState dict (all lights eye-fixed).
-        Raises StateError naming the field."""
+        Raises StateError naming the field. A missing "schema" / "app.schema" is read as
+        the current one, with a note appended to `notes` (see state.check_schema)."""
         if not isinstance(d, dict):
             raise StateError("state", d, "must be an object")
         d = dict(d)
         app = d.pop("app", None)
-        sc = cls.from_eye_state(LightingState.from_dict(d))
+        sc = cls.from_eye_state(LightingState.from_dict(d, notes))
         if app is None:
             return sc
         if not isinstance(app, dict):
             raise StateError("app", app, "must be an object")
-        if app.get("schema") != APP_SCHEMA:
-            raise StateError("app.schema", app.get("schema"), f"must be {APP_SCHEMA}")
+        note = check_schema(app, "schema", APP_SCHEMA, "app.schema")
+        if note and notes is not None and note not in notes:
+            notes.append(note)
         if "camera" in app:
             sc.camera = Camera.from_dict(app["camera"])
         if "scale" in app:
@@ -281,6 +291,15 @@ class AppScene:
             for i, c in enumerate(sc.cones):
                 if not 0.0 <= c <= 90.0:
                     raise StateError(f"app.cones[{i}]", c, "must be in [0, 90]")
+        if "shade_model" in app:
+            if app["shade_model"] not in SHADE_MODELS:
+                raise StateError("app.shade_model", app["shade_model"], "must be smooth or flat")
+            sc.shade_model = app["shade_model"]
+        if app.get("background") is not None:
+            bg = _vector("app.background", app["background"], 3)
+            if not all(0.0 <= c <= 1.0 for c in bg):
+                raise StateError("app.background", app["background"], "must be in [0, 1]")
+            sc.background = bg
         frames = app.get("frames", ["eye"] * MAX_LIGHTS)
         if not isinstance(frames, list) or len(frames) != MAX_LIGHTS or \
                 any(f not in FRAMES for f in frames):

@@ -10,6 +10,9 @@ Facing is decided by VTK from the window-space winding, as in GL (CCW = front).
 
 MSAA and FXAA are off: a pixel is exactly the rasteriser's interpolation of the
 vertex colours (Gouraud), as in GL.
+
+The camera's view angle spans the shorter side of the view (vertical in a wide view,
+horizontal in a tall one), so a view narrowed by a drawer keeps the model framed.
 """
 from __future__ import annotations
 
@@ -19,6 +22,7 @@ import numpy as np
 
 import lightlab
 from lightlab.app.scene_model import AppScene, Camera
+from lightlab.shading.flat import provoking_vertices
 
 BACKGROUND = (0.11, 0.11, 0.13)
 GIZMO_RADIUS = 0.04
@@ -69,6 +73,7 @@ class LabView:
         self.plotter.ren_win.SetMultiSamples(0)
         self.plotter.disable_anti_aliasing()
         self.plotter.set_background(BACKGROUND)
+        self._background = BACKGROUND
         self.renderer = self.plotter.renderer
         self._actors = None
         self._polys = None
@@ -78,6 +83,7 @@ class LabView:
         self._gizmos = []
         self._on_gizmo = on_gizmo
         self.colorize = None               # fn(ShadeResult, eye state) -> (front, back) | None
+        self.renderer.AddObserver("StartEvent", self._angle_on_shorter_side)
         self.set_mesh(mesh)
         if gizmos:
             self._make_gizmos()
@@ -97,6 +103,9 @@ class LabView:
         back.point_data["back_rgb"] = np.zeros((n, 3), dtype=np.uint8)
         front.point_data.active_scalars_name = "front_rgb"
         back.point_data.active_scalars_name = "back_rgb"
+        front.cell_data["front_rgb"] = np.zeros((mesh.n_triangles, 3), dtype=np.uint8)
+        back.cell_data["back_rgb"] = np.zeros((mesh.n_triangles, 3), dtype=np.uint8)
+        self._flat = False
         self.mesh = mesh
         self._polys = (front, back)
         self._float = np.empty((n, 3), dtype=np.float32)
@@ -111,7 +120,7 @@ class LabView:
         else:
             for actor, poly, name in zip(self._actors, self._polys, ("front_rgb", "back_rgb")):
                 actor.mapper.SetInputData(poly)
-                actor.mapper.SetScalarModeToUsePointFieldData()
+                actor.mapper.SetScalarModeToUsePointFieldData()      # smooth until update()
                 actor.mapper.SelectColorArray(name)
                 actor.mapper.Modified()
 
@@ -133,6 +142,14 @@ class LabView:
         c.OrthogonalizeViewUp()
         self.plotter.camera_set = True          # else pyvista's first render resets it
         self.renderer.ResetCameraClippingRange()
+
+    def _angle_on_shorter_side(self, *_):
+        # The view angle spans the view's shorter side (VTK: the height, unless the view is
+        # taller than wide), so narrowing the view (a drawer opens, the window shrinks)
+        # never crops what the camera frames. Projection only: the modelview, hence every
+        # lit colour, is unchanged. Set before each render, so any size change is followed.
+        w, h = self.renderer.GetSize()
+        self.renderer.GetActiveCamera().SetUseHorizontalViewAngle(bool(0 < w < h))
 
     # ---- colours ----------------------------------------------------------------------
     def update(self, scene: AppScene, view=None) -> dict:
@@ -160,6 +177,11 @@ class LabView:
         write(fc, front)
         if two:
             write(bc, back)
+        self._show_flat(scene, two)
+        bg = tuple(scene.background) if getattr(scene, "background", None) else BACKGROUND
+        if bg != self._background:
+            self.plotter.set_background(bg)
+            self._background = bg
         a, b = self._actors
         a.GetProperty().SetBackfaceCulling(two)
         b.SetVisibility(two)
@@ -171,6 +193,23 @@ class LabView:
                             "write_ms": 1e3 * (t3 - t2), "n_vertices": self.mesh.n_vertices}
         self.plan = res.plan
         return self.last_timing
+
+    def _show_flat(self, scene, two):
+        """GL_FLAT: per-triangle colours of the provoking vertex (lightlab.shading.flat) as
+        cell scalars on both actors; smooth: the point scalars again."""
+        flat = getattr(scene, "shade_model", "smooth") == "flat"
+        if flat:
+            idx = provoking_vertices(self.mesh.triangles)
+            for poly, name in zip(self._polys, ("front_rgb", "back_rgb")):
+                poly.cell_data[name][...] = np.asarray(poly.point_data[name])[idx]
+        if flat != self._flat:
+            for actor, name in zip(self._actors, ("front_rgb", "back_rgb")):
+                m = actor.mapper
+                (m.SetScalarModeToUseCellFieldData if flat else
+                 m.SetScalarModeToUsePointFieldData)()
+                m.SelectColorArray(name)
+                m.Modified()
+            self._flat = flat
 
     def colors(self):
         """The (front, back) uint8 RGB arrays currently shown."""

@@ -9,7 +9,8 @@ from __future__ import annotations
 import numpy as np
 
 from lightlab.gl import constants as C
-from lightlab.gl.convert import color_to_int, float_to_int, int_to_color
+from lightlab.gl.convert import color_to_int, float_to_int, int_to_color, to_glfloat
+from lightlab.gl.pipeline import PipelineMixin
 from lightlab.gl.matrices import (MatrixStack, from_column_major, normal_matrix, rescale_factor,
                                   rotate, scale, translate)
 from lightlab.shading import shade
@@ -30,7 +31,8 @@ _CM_FACE = {C.GL_FRONT: "front", C.GL_BACK: "back", C.GL_FRONT_AND_BACK: "front_
 _CM_MODE = {C.GL_AMBIENT: "ambient", C.GL_DIFFUSE: "diffuse", C.GL_SPECULAR: "specular",
             C.GL_EMISSION: "emission", C.GL_AMBIENT_AND_DIFFUSE: "ambient_and_diffuse"}
 _CAPS = (C.GL_LIGHTING, C.GL_NORMALIZE, C.GL_RESCALE_NORMAL, C.GL_COLOR_MATERIAL,
-         C.GL_CULL_FACE, C.GL_DEPTH_TEST) + tuple(range(C.GL_LIGHT0, C.GL_LIGHT0 + MAX_LIGHTS))
+         C.GL_CULL_FACE, C.GL_DEPTH_TEST) + tuple(range(C.GL_LIGHT0, C.GL_LIGHT0 + MAX_LIGHTS)) \
+    + C.OTHER_CAPS                    # GL 1.x capabilities outside lighting: stored, no effect
 _PRIMITIVES = range(C.GL_POINTS, C.GL_POLYGON + 1)
 
 
@@ -41,7 +43,18 @@ def _vec(params, n, name):
     return a[:n]
 
 
-class Context:
+def _transformed(m, v):
+    """m @ v. Decision "Extreme values": where that overflows although m and v are finite,
+    m @ (v / max|v|) is stored instead: the same homogeneous point (GL_POSITION) or the
+    same direction (GL_SPOT_DIRECTION), only its 4-vector (what glGet returns) scaled."""
+    with np.errstate(over="ignore", invalid="ignore"):
+        r = m @ v
+        if not np.isfinite(r).all() and np.isfinite(v).all() and np.isfinite(m).all():
+            r = m @ (v / np.abs(v).max())
+    return r
+
+
+class Context(PipelineMixin):
     """GL 1.x default state, RGBA mode (index_mode=True: colour-index mode)."""
 
     def __init__(self, index_mode: bool = False):
@@ -57,6 +70,7 @@ class Context:
         self._normal = np.array([0.0, 0.0, 1.0])
         self._front_face = C.GL_CCW
         self._cm_face, self._cm_mode = C.GL_FRONT_AND_BACK, C.GL_AMBIENT_AND_DIFFUSE
+        self._init_pipeline()
 
     # -- errors -------------------------------------------------------------------
     def _set_error(self, err):
@@ -186,9 +200,9 @@ class Context:
                 v = np.array([int_to_color(c) for c in v])
             mv = self._stacks[C.GL_MODELVIEW].top
             if pname == C.GL_POSITION:
-                v = mv @ v                       # transformed at the time of the call
+                v = _transformed(mv, v)          # transformed at the time of the call
             elif pname == C.GL_SPOT_DIRECTION:
-                v = mv[:3, :3] @ v
+                v = _transformed(mv[:3, :3], v)
             setattr(L, attr, tuple(float(c) for c in v))
             return
         x = float(_vec(values, 1, "param")[0])
@@ -237,7 +251,7 @@ class Context:
 
     def glGetLightfv(self, light, pname):
         v = self._get_light(light, pname)
-        return None if v is None else v.astype(np.float32)
+        return None if v is None else to_glfloat(v)
 
     def glGetLightiv(self, light, pname):
         v = self._get_light(light, pname)
@@ -297,7 +311,7 @@ class Context:
 
     def glGetMaterialfv(self, face, pname):
         v = self._get_material(face, pname)
-        return None if v is None else v.astype(np.float32)
+        return None if v is None else to_glfloat(v)
 
     def glGetMaterialiv(self, face, pname):
         v = self._get_material(face, pname)
@@ -357,11 +371,13 @@ class Context:
         if mode not in _PRIMITIVES:
             return self._set_error(C.GL_INVALID_ENUM)
         self._in_begin = True
+        self._begin_primitive(mode)
 
     def glEnd(self):
         if not self._in_begin:
             return self._set_error(C.GL_INVALID_OPERATION)
         self._in_begin = False
+        self._end_primitive()
 
     # -- matrices -----------------------------------------------------------------------
     def _matrix_op(self, fn):
@@ -434,6 +450,7 @@ class Context:
             C.GL_RGBA_MODE: ([float(not s.index_mode)], False),
             C.GL_INDEX_MODE: ([float(s.index_mode)], False),
         }
+        table.update(self._pipeline_gets())
         if pname in table:
             v, is_color = table[pname]
             return np.asarray(v, dtype=np.float64), is_color
@@ -444,7 +461,7 @@ class Context:
 
     def glGetFloatv(self, pname):
         r = self._get(pname)
-        return None if r is None else r[0].astype(np.float32)
+        return None if r is None else to_glfloat(r[0])
 
     def glGetDoublev(self, pname):
         r = self._get(pname)

@@ -31,6 +31,8 @@ def shade(state, eye_positions, eye_normals, *, dtype=np.float32, terms=False, c
     numba is installed. `result.plan.describe()` says which ran.
     power: the powers' accuracy, "exact" | "poly" (compiled float32 default: from the
     float's bits, ~1e-7) | "poly-low" (~1e-3 relative, faster) | "table" (specular_table).
+    Any finite input gives finite colours in [0, 1] (finite indexes): see "Extreme
+    values" in lightlab.shading.reference for what huge and tiny values mean.
     """
     kw = {} if block is None else {"block": int(block)}
     return shade_fast(state, eye_positions, eye_normals, dtype=dtype, terms=terms,

@@ -139,6 +139,7 @@ def _pack(plan, k, dt, fused):
     Kc = np.zeros(K.N_KC, dt)
     Kc[K.KC_ONE], Kc[K.KC_FMAX], Kc[K.KC_LO], Kc[K.KC_HI] = 1.0, FACTOR_MAX, lo, hi2
     Kc[K.KC_BOUNDARY] = _BOUNDARY[dt]
+    Kc[K.KC_BIG] = np.finfo(dt).max / 4
     Kc[K.KC_NMAX] = 4.0              # |n|^2 above: recomputed in float64 (saturation rules)
     with np.errstate(over="ignore"):
         LCc = LC.astype(dt)
@@ -181,7 +182,9 @@ def _inputs(V, n, dt):
 
 
 def shade_compiled(plan, k, V, n, colors, out, dt, block_fn):
-    """Run the kernel for a bound plan into `out` (lightlab.shading.fast._Outputs)."""
+    """Run the kernel for a bound plan into `out` (lightlab.shading.fast._Outputs).
+    Returns the indexes of rows past float64's range, for the caller to take from the
+    reference (Decision "Extreme values")."""
     K = _kernels()
     fused = not plan.keep_terms and colors is None
     a = _pack(plan, k, dt, fused)
@@ -192,12 +195,13 @@ def shade_compiled(plan, k, V, n, colors, out, dt, block_fn):
     f2, b2 = (front.reshape(N, -1), back.reshape(N, -1))
     rows = k.factors.K + (2 * len(plan.lights) if plan.keep_terms else 0)
     Fout = np.empty((1, 1), dt) if fused else np.empty((max(rows, 1), N), dt)
+    X = np.zeros(N, np.int8)
     _timed_run(K.run, (V, n, a["LF"], a["LC"], a["LCc"], a["G"], a["S"], a["Sc"], a["T0"],
                        a["TD"], a["TK"], a["NZR"], a["NZK"], a["NZV"], a["C0"], a["FIN"],
-                       a["Kc"], f2, b2, Fout))
+                       a["Kc"], f2, b2, Fout, X))
     if not fused:
         block_fn(Fout)
-    return out
+    return np.flatnonzero(X)
 
 
 def scratch_bytes(plan):
@@ -245,7 +249,7 @@ def _timed_run(fn, args):
     else:
         _run_all_from(fn, args, 0)
     if len(fn.signatures) > sigs:            # this call compiled or loaded a signature
-        COMPILE_LOG.append({"inputs": args[0].dtype.name, "compute": args[-3].dtype.name,
+        COMPILE_LOG.append({"inputs": args[0].dtype.name, "compute": args[-4].dtype.name,
                             "seconds": time.perf_counter() - t0 ,
                             "source": "disk cache" if _cache_hits(fn) > hits else "compiled"})
 

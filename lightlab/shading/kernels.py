@@ -36,7 +36,7 @@ OPTS = dict(cache=True, error_model="numpy", nogil=True)
  NEEDS_EYE, NFACT, SAME_SHININESS, N_G) = range(13)
 POW_MODES = {"exact": 0, "poly": 1, "poly-low": 2, "table": 3}
 # compute-dtype constants (Kc)
-KC_ZERO, KC_ONE, KC_FMAX, KC_LO, KC_HI, KC_BOUNDARY, KC_NMAX, N_KC = range(8)
+KC_ZERO, KC_ONE, KC_FMAX, KC_LO, KC_HI, KC_BOUNDARY, KC_NMAX, KC_BIG, N_KC = range(9)
 
 
 # -- bit casts (vectorisable: a bitcast is free) -----------------------------------------
@@ -441,7 +441,8 @@ def _unit64(a, b, c):
 @njit(**OPTS)
 def _vertex64(i, V, n, LF, LC, G, S, F, col, Fout, keep):
     # F[:, col]: the factor rows; Fout[K + 2 j (+1), i]: att_i, spot_i when keep
-    """Every factor row of vertex i in float64, written to column `col` of F."""
+    """Every factor row of vertex i in float64, written to column `col` of F. Returns 1
+    if the vertex is past float64's range (V/w, n.VP^ or n.h^ not finite), else 0."""
     f64max = 1.7976931348623157e308
     if V.shape[1] == 4:
         w = np.float64(V[i, 3])
@@ -449,6 +450,8 @@ def _vertex64(i, V, n, LF, LC, G, S, F, col, Fout, keep):
     else:
         x, y, z = np.float64(V[i, 0]), np.float64(V[i, 1]), np.float64(V[i, 2])
     nx, ny, nz = np.float64(n[i, 0]), np.float64(n[i, 1]), np.float64(n[i, 2])
+    if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(z)):
+        return 1
     if G[NORMALIZE]:
         nx, ny, nz, _ = _unit64(nx, ny, nz)
     local = G[LOCAL_VIEWER] != 0
@@ -484,6 +487,8 @@ def _vertex64(i, V, n, LF, LC, G, S, F, col, Fout, keep):
             Fout[G[NFACT] + 2 * jl, i] = att
             Fout[G[NFACT] + 2 * jl + 1, i] = spot
         nl = nx * lx + ny * ly + nz * lz
+        if not math.isfinite(nl):
+            return 1
         if f[R_AMB] >= 0:
             F[f[R_AMB], col] = scale
         if f[R_DIF0] >= 0:
@@ -503,13 +508,16 @@ def _vertex64(i, V, n, LF, LC, G, S, F, col, Fout, keep):
                 hx, hy, hz, hm = _unit64(hx, hy, hz)
                 nh = max(sg * (nx * hx + ny * hy + nz * hz), 0.0)
                 gate = sg * nl > 0
+                if not math.isfinite(nh):
+                    return 1
                 sf = min(math.pow(nh, S[si]), f64max) if (gate and hm > 0) else 0.0
             F[rr, col] = min(scale * sf, FACTOR_MAX)
+    return 0
 
 
 # -- accumulate and finish ---------------------------------------------------------------
 @njit(**OPTS)
-def _finish(s, b, F, ACC, NZR, NZK, NZV, C0, FIN, G, front, back, Kc):
+def _finish(s, b, F, ACC, NZR, NZK, NZV, C0, FIN, G, front, back, Kc, X):
     """acc = c0 + Pm @ F (Pm's non-zero entries), then clamp and write RGBA or indexes."""
     one, zero = Kc[KC_ONE], Kc[KC_ZERO]
     s = max(s, 0)
@@ -530,6 +538,7 @@ def _finish(s, b, F, ACC, NZR, NZK, NZV, C0, FIN, G, front, back, Kc):
                 s1 = min(ACC[o + B + j], one)
                 cidx = (one - s1) * ACC[o + j] * (d_m - a_m) + a_m + s1 * (s_m - a_m)
                 out[s + j, 0] = min(cidx, s_m)
+                X[s + j] = X[s + j] if abs(cidx) <= Kc[KC_BIG] else 1   # overflowed: the reference
             continue
         alpha = FIN[si, 0]
         if G[SEPARATE]:
@@ -551,10 +560,11 @@ def _finish(s, b, F, ACC, NZR, NZK, NZV, C0, FIN, G, front, back, Kc):
 
 @njit(**OPTS)
 def run(cstart, cend, V, n, LF, LC, LCc, G, S, Sc, T0, TD, TK, NZR, NZK, NZV, C0, FIN, Kc,
-        front, back, Fout):
+        front, back, Fout, X):
     """Shade vertices [cstart, cend): fused (G[FUSED]: colours into front/back) or factors
     only (every factor row, and att/spot per light when G[KEEP_TERMS], into Fout (rows, N)).
-    Releases the GIL: the caller runs ranges on all cores."""
+    X[i] = 1 marks a vertex past float64's range (Decision "Extreme values"): the caller
+    takes its row from the reference. Releases the GIL: the caller runs ranges on all cores."""
     K = max(G[NFACT], 1)
     keep = G[KEEP_TERMS] != 0
     fused = G[FUSED] != 0
@@ -573,11 +583,11 @@ def run(cstart, cend, V, n, LF, LC, LCc, G, S, Sc, T0, TD, TK, NZR, NZK, NZV, C0
         if nbad:                                  # flagged: the float64 reference arithmetic
             for j in range(b):
                 if W[oBAD + j] != 0:
-                    _vertex64(s + j, V, n, LF, LC, G, S, F64, 0, Fout, keep)
+                    X[s + j] = _vertex64(s + j, V, n, LF, LC, G, S, F64, 0, Fout, keep)
                     for r in range(G[NFACT]):
                         F[r * B + j] = F64[r, 0]
         if fused:
-            _finish(s, b, F, ACC, NZR, NZK, NZV, C0, FIN, G, front, back, Kc)
+            _finish(s, b, F, ACC, NZR, NZK, NZV, C0, FIN, G, front, back, Kc, X)
         else:
             s0 = max(s, 0)
             for r in range(G[NFACT]):
