@@ -192,11 +192,12 @@ def shade_compiled(plan, k, V, n, colors, out, dt, block_fn):
     N = V.shape[0]
     front = out.final[plan.sides[0]]
     back = out.final[plan.sides[-1]]
-    f2, b2 = (front.reshape(N, -1), back.reshape(N, -1))
+    f2, b2 = front.reshape(-1), back.reshape(-1)
+    a["G"][K.NCOLS] = V.shape[1]
     rows = k.factors.K + (2 * len(plan.lights) if plan.keep_terms else 0)
     Fout = np.empty((1, 1), dt) if fused else np.empty((max(rows, 1), N), dt)
     X = np.zeros(N, np.int8)
-    _timed_run(K.run, (V, n, a["LF"], a["LC"], a["LCc"], a["G"], a["S"], a["Sc"], a["T0"],
+    _timed_run(K.run, (V.reshape(-1), n.reshape(-1), a["LF"], a["LC"], a["LCc"], a["G"], a["S"], a["Sc"], a["T0"],
                        a["TD"], a["TK"], a["NZR"], a["NZK"], a["NZV"], a["C0"], a["FIN"],
                        a["Kc"], f2, b2, Fout, X))
     if not fused:
@@ -231,7 +232,7 @@ def _pool():
 
 
 def _run_all_from(fn, args, start):
-    N = args[0].shape[0]
+    N = args[-1].shape[0]                            # X: one flag per vertex
     futs = [_pool().submit(fn, s, min(s + CHUNK, N), *args) for s in range(start, N, CHUNK)]
     for f in futs:
         f.result()
@@ -241,7 +242,7 @@ def _timed_run(fn, args):
     sigs = len(fn.signatures)
     hits = _cache_hits(fn)
     t0 = time.perf_counter()
-    N = args[0].shape[0]
+    N = args[-1].shape[0]                            # X: one flag per vertex
     if sigs == 0 or N <= CHUNK:                      # the first call compiles: run it here
         fn(0, min(N, CHUNK), *args)
         if N > CHUNK:

@@ -33,7 +33,7 @@ OPTS = dict(cache=True, error_model="numpy", nogil=True)
  HX, HY, HZ, PHX, PHY, PHZ, PHW, SPOT_CONST, N_LC) = range(25)
 # global flags (G)
 (NSIDES, LOCAL_VIEWER, NORMALIZE, MANPAGE, INDEX_MODE, SEPARATE, POW_MODE, FUSED, KEEP_TERMS,
- NEEDS_EYE, NFACT, SAME_SHININESS, N_G) = range(13)
+ NEEDS_EYE, NFACT, SAME_SHININESS, NCOLS, N_G) = range(14)
 POW_MODES = {"exact": 0, "poly": 1, "poly-low": 2, "table": 3}
 # compute-dtype constants (Kc)
 KC_ZERO, KC_ONE, KC_FMAX, KC_LO, KC_HI, KC_BOUNDARY, KC_NMAX, KC_BIG, N_KC = range(9)
@@ -203,21 +203,26 @@ def _load(V, n, s, b, W, G, Kc):
     # which would otherwise keep these loops scalar.
     s = max(s, 0)
     one, zero = Kc[KC_ONE], Kc[KC_ZERO]
-    if V.shape[1] == 4:
+    # V, n: the (N,3|4) and (N,3) inputs raveled; constant strides 3 and 4 let LLVM
+    # vectorise the de-interleaving loads.
+    if G[NCOLS] == 4:
         for j in range(b):
-            w = V[s + j, 3]
-            W[oX + j] = V[s + j, 0] / w
-            W[oY + j] = V[s + j, 1] / w
-            W[oZ + j] = V[s + j, 2] / w
+            i = 4 * (s + j)
+            w = V[i + 3]
+            W[oX + j] = V[i] / w
+            W[oY + j] = V[i + 1] / w
+            W[oZ + j] = V[i + 2] / w
     else:
         for j in range(b):
-            W[oX + j] = V[s + j, 0]
-            W[oY + j] = V[s + j, 1]
-            W[oZ + j] = V[s + j, 2]
+            i = 3 * (s + j)
+            W[oX + j] = V[i]
+            W[oY + j] = V[i + 1]
+            W[oZ + j] = V[i + 2]
     for j in range(b):
-        W[oNX + j] = n[s + j, 0]
-        W[oNY + j] = n[s + j, 1]
-        W[oNZ + j] = n[s + j, 2]
+        i = 3 * (s + j)
+        W[oNX + j] = n[i]
+        W[oNY + j] = n[i + 1]
+        W[oNZ + j] = n[i + 2]
     lo, hi, nmax = Kc[KC_LO], Kc[KC_HI], Kc[KC_NMAX]
     if G[NORMALIZE]:
         for j in range(b):
@@ -444,12 +449,13 @@ def _vertex64(i, V, n, LF, LC, G, S, F, col, Fout, keep):
     """Every factor row of vertex i in float64, written to column `col` of F. Returns 1
     if the vertex is past float64's range (V/w, n.VP^ or n.h^ not finite), else 0."""
     f64max = 1.7976931348623157e308
-    if V.shape[1] == 4:
-        w = np.float64(V[i, 3])
-        x, y, z = np.float64(V[i, 0]) / w, np.float64(V[i, 1]) / w, np.float64(V[i, 2]) / w
+    c = G[NCOLS]
+    if c == 4:
+        w = np.float64(V[4 * i + 3])
+        x, y, z = np.float64(V[4 * i]) / w, np.float64(V[4 * i + 1]) / w, np.float64(V[4 * i + 2]) / w
     else:
-        x, y, z = np.float64(V[i, 0]), np.float64(V[i, 1]), np.float64(V[i, 2])
-    nx, ny, nz = np.float64(n[i, 0]), np.float64(n[i, 1]), np.float64(n[i, 2])
+        x, y, z = np.float64(V[3 * i]), np.float64(V[3 * i + 1]), np.float64(V[3 * i + 2])
+    nx, ny, nz = np.float64(n[3 * i]), np.float64(n[3 * i + 1]), np.float64(n[3 * i + 2])
     if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(z)):
         return 1
     if G[NORMALIZE]:
@@ -537,25 +543,27 @@ def _finish(s, b, F, ACC, NZR, NZK, NZV, C0, FIN, G, front, back, Kc, X):
             for j in range(b):
                 s1 = min(ACC[o + B + j], one)
                 cidx = (one - s1) * ACC[o + j] * (d_m - a_m) + a_m + s1 * (s_m - a_m)
-                out[s + j, 0] = min(cidx, s_m)
+                out[s + j] = min(cidx, s_m)
                 X[s + j] = X[s + j] if abs(cidx) <= Kc[KC_BIG] else 1   # overflowed: the reference
             continue
         alpha = FIN[si, 0]
         if G[SEPARATE]:
             o = 6 * si * B
             for j in range(b):
+                i = 4 * (s + j)
                 for ch in range(3):
                     p = min(max(ACC[o + ch * B + j], zero), one)
                     q = min(max(ACC[o + (ch + 3) * B + j], zero), one)
-                    out[s + j, ch] = min(p + q, one)
-                out[s + j, 3] = alpha
+                    out[i + ch] = min(p + q, one)
+                out[i + 3] = alpha
         else:
             o = 3 * si * B
-            for j in range(b):                   # one pass writes whole RGBA rows
-                out[s + j, 0] = min(max(ACC[o + j], zero), one)
-                out[s + j, 1] = min(max(ACC[o + B + j], zero), one)
-                out[s + j, 2] = min(max(ACC[o + 2 * B + j], zero), one)
-                out[s + j, 3] = alpha
+            for j in range(b):                   # one pass writes whole RGBA rows (raveled)
+                i = 4 * (s + j)
+                out[i] = min(max(ACC[o + j], zero), one)
+                out[i + 1] = min(max(ACC[o + B + j], zero), one)
+                out[i + 2] = min(max(ACC[o + 2 * B + j], zero), one)
+                out[i + 3] = alpha
 
 
 @njit(**OPTS)

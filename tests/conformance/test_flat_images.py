@@ -11,6 +11,10 @@ from lightlab.shading.flat import flat_colors
 
 from . import images as im
 from .fbo import MesaImage, restore_mesa_current
+import pytest
+
+# every test here runs once per evaluator (tests/conftest.py)
+pytestmark = pytest.mark.usefixtures("kernel")
 
 SIZE = (240, 200)
 

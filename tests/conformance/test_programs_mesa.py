@@ -9,6 +9,9 @@ from lightlab.gl.runner import run_program
 
 from .glut_stub import as_arrays, run_on_mesa
 
+# every test here runs once per evaluator (tests/conftest.py)
+pytestmark = pytest.mark.usefixtures("kernel")
+
 PROGRAMS = Path(__file__).parent.parent / "programs"
 
 
