@@ -35,7 +35,8 @@ def _size(text):
 
 
 def add_arguments(p):
-    p.add_argument("--quick", action="store_true", help="100k and 1M vertices only")
+    p.add_argument("--quick", action="store_true",
+                   help="100k and 1M vertices only, without the numpy float64 and table rows")
     p.add_argument("--sizes", nargs="+", metavar="N", help="vertex counts, e.g. 10k 100k 1M")
     p.add_argument("--scenes", nargs="+", choices=scenes.SCENES, default=list(scenes.SCENES))
     p.add_argument("--runs", type=int, default=5, help="timed runs per row (median; >= 5)")
@@ -127,9 +128,9 @@ def errors(result, reference):
     return float(err.max()), float(np.quantile(err, 0.999)), float(diff8.mean())
 
 
-def bench(scene_names, sizes, runs=5, mesa=True, progress=True, names=None):
+def bench(scene_names, sizes, runs=5, mesa=True, progress=True, names=None, quick=False):
     runs = max(5, int(runs))
-    vs = variants.available(mesa, names)
+    vs = variants.available(mesa, names, quick)
     bar = Progress(len(scene_names) * len(sizes) * len(vs)) if progress else None
     rows = []
     for name in scene_names:
@@ -189,7 +190,8 @@ def run(args) -> int:
         return 2
     t0 = time.perf_counter()
     try:
-        rows = bench(args.scenes, sizes, args.runs, mesa=not args.no_mesa, names=args.variants)
+        rows = bench(args.scenes, sizes, args.runs, mesa=not args.no_mesa, names=args.variants,
+                     quick=bool(args.quick))
     except ValueError as e:
         print(f"lightlab bench: {e}", file=sys.stderr)
         return 2

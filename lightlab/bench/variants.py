@@ -135,8 +135,12 @@ def _ours(kernel, dt, **kw):
 FRONTIER = ("lightlab-f32-exact", "lightlab-f32", "lightlab-f32-poly-low", "lightlab-f32-table256")
 
 
-def available(mesa=True, names=None):
-    """The variants in table order; `names`: only those (the reference always runs)."""
+QUICK_SKIPS = ("numpy-f64", "numpy-f32-table256")
+
+
+def available(mesa=True, names=None, quick=False):
+    """The variants in table order; `names`: only those (the reference always runs);
+    quick: without the numpy evaluator's float64 and table rows (QUICK_SKIPS)."""
     from lightlab.bench.naive import naive_shade
     from lightlab.shading import compiled
     f32, f64 = np.float32, np.float64
@@ -154,6 +158,8 @@ def available(mesa=True, names=None):
            Variant("naive-numpy", naive_shade)]
     if mesa and _mesa_peer() is not None:
         vs.append(MesaVariant(_mesa_peer()))
+    if quick and not names:
+        vs = [v for v in vs if v.name not in QUICK_SKIPS]
     if names:
         unknown = set(names) - {v.name for v in vs}
         if unknown:

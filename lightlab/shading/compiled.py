@@ -220,7 +220,7 @@ def scratch_bytes(plan):
 COMPILE_LOG = []        # {"inputs", "compute", "seconds", "source": "compiled" | "disk cache"}
 
 
-CHUNK = 32768          # vertices per task handed to a thread
+CHUNK = 16384          # vertices per task handed to a thread (many tasks: balance on shared cores)
 
 
 def _pool():

@@ -265,9 +265,11 @@ def _light(jl, b, W, F, LF, LCc, G, Sc, T0, TD, TK, Kc, Fout, s, keep):
         Lx, Ly, Lz = LCc[jl, LX], LCc[jl, LY], LCc[jl, LZ]
         for j in range(b):
             W[oNL + j] = W[oNX + j] * Lx + W[oNY + j] * Ly + W[oNZ + j] * Lz
-            W[oWX + j] = Lx
-            W[oWY + j] = Ly
-            W[oWZ + j] = Lz
+        if G[LOCAL_VIEWER] or G[MANPAGE]:            # h = VP^ + e, or e . VP^: needs VP^ rows
+            for j in range(b):
+                W[oWX + j] = Lx
+                W[oWY + j] = Ly
+                W[oWZ + j] = Lz
     else:
         Px, Py, Pz = LCc[jl, PX], LCc[jl, PY], LCc[jl, PZ]
         far = one if f[FAR] else zero
