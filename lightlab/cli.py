@@ -93,15 +93,21 @@ def _dispatch(argv) -> int:
         mod.add_arguments(sub.add_parser(name, help=help_))
     if not argv or argv[0].startswith("-") and argv[0] not in ("-h", "--help"):
         argv = [("serve" if "serve" in mods else "table")] + argv
+    extra = None
+    if argv[:1] == ["run"] and "--" in argv:          # lightlab run P.py [options] -- P's args
+        k = argv.index("--")
+        argv, extra = argv[:k], argv[k + 1:]
     args = p.parse_args(argv)
+    if extra is not None:
+        args.program_args = list(args.program_args or []) + extra
     try:
         return int(mods[args.cmd].run(args) or 0)
     except ModuleNotFoundError as e:
-        extra = install_hint(e.name)
-        if extra is None:
+        hint = install_hint(e.name)
+        if hint is None:
             raise
         print(f"lightlab {args.cmd}: needs the {e.name.split('.')[0]!r} package: "
-              f"{extra}", file=sys.stderr)
+              f"{hint}", file=sys.stderr)
         return 2
 
 
