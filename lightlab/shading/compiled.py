@@ -197,9 +197,9 @@ def shade_compiled(plan, k, V, n, colors, out, dt, block_fn):
     rows = k.factors.K + (2 * len(plan.lights) if plan.keep_terms else 0)
     Fout = np.empty((1, 1), dt) if fused else np.empty((max(rows, 1), N), dt)
     X = np.zeros(N, np.int8)
-    _timed_run(K.run, (V.reshape(-1), n.reshape(-1), a["LF"], a["LC"], a["LCc"], a["G"], a["S"], a["Sc"], a["T0"],
-                       a["TD"], a["TK"], a["NZR"], a["NZK"], a["NZV"], a["C0"], a["FIN"],
-                       a["Kc"], f2, b2, Fout, X))
+    _timed_run(K.run, (V.reshape(-1), n.reshape(-1), a["LF"], a["LC"], a["LCc"], a["G"],
+                       a["S"], a["Sc"], a["T0"], a["TD"], a["TK"], a["NZR"], a["NZK"],
+                       a["NZV"], a["C0"], a["FIN"], a["Kc"], f2, b2, Fout, X))
     if not fused:
         block_fn(Fout)
     return np.flatnonzero(X)
@@ -224,6 +224,7 @@ CHUNK = 16384          # vertices per task handed to a thread (many tasks: balan
 
 
 def _pool():
+    """One thread per core ($LIGHTLAB_THREADS overrides), shared by every call."""
     if "pool" not in _STATE:
         from concurrent.futures import ThreadPoolExecutor
         _STATE["threads"] = max(1, int(os.environ.get("LIGHTLAB_THREADS") or os.cpu_count() or 1))

@@ -23,7 +23,7 @@ from numba.extending import intrinsic, overload
 
 from lightlab.shading.result import FACTOR_MAX
 
-BLOCK = 256            # vertices per inner block (rows of ~25 scratch buffers stay in L1/L2)
+BLOCK = 256            # vertices per inner block: 22 scratch rows + factor rows stay in L1/L2
 OPTS = dict(cache=True, error_model="numpy", nogil=True)
 
 # column indexes of the per-light int flags (LF) and float64 constants (LC)
