@@ -34,19 +34,23 @@ def test_power_modes_need_the_compiled_float32_path():
 @needs_numba
 @pytest.mark.parametrize("power, tol", [("exact", 2e-7), ("poly", 3e-7), ("poly-low", 2e-2),
                                         ("table", 3e-2)])
-@pytest.mark.parametrize("s", [0.5, 4.0, 30.0, 100.0, 128.0])
+@pytest.mark.parametrize("s", [0.0339, 0.5, 4.0, 30.0, 100.0, 128.0])
 def test_power_accuracy_and_no_subnormals(power, tol, s):
     """x^s over [0, 1] per mode against float64 pow (the table: Mesa's 256 entries), through
     the kernel's own power rows; results never in (0, 2^-100)."""
     from lightlab.shading import kernels as K
-    x = np.concatenate([np.linspace(0, 1, 4097), [1e-30, 1e-38, 0.5 ** 0.5, 2 ** -0.5 + 1e-7]])
+    x = np.concatenate([np.linspace(0, 1, 4097), [0.0, 1e-30, 1e-38, 1e-41, 1e-45, 0.5 ** 0.5,
+                                                  2 ** -0.5 + 1e-7]])
     x = x.astype(np.float32)
     out = np.zeros_like(x)
     t = compiled._table(s, 256, np.dtype(np.float32))
     K.power_rows(x, out, len(x), np.float32(s), K.POW_MODES[power], *t)
     truth = x.astype(np.float64) ** s
     err = np.abs(out - truth)
+    if power == "table" and s < 0.5:
+        tol = 0.75              # Mesa's trade: linear steps cannot follow x^0.03 near 0
     assert err.max() <= tol, err.max()
+    assert out[x == 0].max() == 0                  # 0^s = 0 for every s > 0
     assert not np.any((out > 0) & (out < 2.0 ** -100))
     assert np.all(np.isfinite(out))
 

@@ -61,6 +61,7 @@ _I23, _I127, _IFF, _IM = np.int32(23), np.int32(127), np.int32(0xFF), np.int32(0
 _ONE_BITS, _SQRT2_BITS, _STEP, _I1 = (np.int32(0x3F800000), np.int32(0x3FB504F3),
                                       np.int32(0x800000), np.int32(1))
 _F0, _F1, _F2 = np.float32(0.0), np.float32(1.0), np.float32(2.0)
+_TINY, _TWO24, _I151 = np.float32(2.0 ** -126), np.float32(2.0 ** 24), np.int32(151)
 _LOG2E, _LN2 = np.float32(1.4426950408889634), np.float32(0.6931471805599453)
 _YMAX, _YMIN, _YFLUSH = np.float32(127.0), np.float32(-126.0), np.float32(-100.0)
 # ln m = 2 atanh r = 2 (r + r^3/3 + r^5/5 + ...), r = (m-1)/(m+1), m in [sqrt(1/2), sqrt(2))
@@ -72,9 +73,12 @@ _E2, _E3, _E4, _E5, _E6, _E7 = (np.float32(1 / 2), np.float32(1 / 6), np.float32
 
 @njit(**OPTS)
 def _log2_parts(x):
-    """(e, r): x = 2^e m with m in [sqrt(1/2), sqrt(2)), r = (m-1)/(m+1)."""
+    """(e, r): x = 2^e m with m in [sqrt(1/2), sqrt(2)), r = (m-1)/(m+1); subnormal x
+    is scaled by 2^24 first (its exponent field does not hold its exponent)."""
+    sub = x < _TINY
+    x = x * _TWO24 if sub else x
     bits = _f2i(x)
-    e = ((bits >> _I23) & _IFF) - _I127
+    e = ((bits >> _I23) & _IFF) - (_I151 if sub else _I127)
     mb = (bits & _IM) | _ONE_BITS
     big = mb > _SQRT2_BITS
     mb = (mb - _STEP) if big else mb
@@ -104,7 +108,8 @@ def pow_poly_high(x, s):
     e, r = _log2_parts(x)
     r2 = r * r
     ln = r * (_F2 + r2 * (_A3 + r2 * (_A5 + r2 * (_A7 + r2 * _A9))))
-    return _exp2(s * (e + ln * _LOG2E), True)
+    v = _exp2(s * (e + ln * _LOG2E), True)
+    return v if x > _F0 else _F0                  # 0^s = 0 (s > 0), whatever s
 
 
 @njit(**OPTS)
@@ -112,7 +117,8 @@ def pow_poly_low(x, s):
     """The cheap end of the frontier: log2 to r^3, exp2 of degree 3 (~1e-3 relative)."""
     e, r = _log2_parts(x)
     ln = r * (_F2 + r * r * _A3)
-    return _exp2(s * (e + ln * _LOG2E), False)
+    v = _exp2(s * (e + ln * _LOG2E), False)
+    return v if x > _F0 else _F0
 
 
 def _pow_rows(W, xo, oo, b, s, mode, t0, td, tk):
@@ -165,13 +171,21 @@ def power_rows(x, out, b, s, mode, t0, td, tk):
 
 @njit(**OPTS)
 def _int_pow(W, xo, oo, b, k):
-    """x^k (1 <= k <= 16) by k-1 multiplies, for spot exponents like S3's 4."""
+    """x^k (1 <= k <= 16) by binary exponentiation in one pass (spot exponents like S3's 4):
+    the bit tests are loop-invariant, so they become selects and the loop vectorises."""
     xo, oo = max(xo, 0), max(oo, 0)
+    k1, k2, k4, k8, k16 = k & 1, k & 2, k & 4, k & 8, k & 16
     for j in range(b):
-        W[oo + j] = W[xo + j]
-    for _ in range(k - 1):
-        for j in range(b):
-            W[oo + j] *= W[xo + j]
+        x = W[xo + j]
+        r = x if k1 else x * 0 + 1
+        x = x * x
+        r = r * x if k2 else r
+        x = x * x
+        r = r * x if k4 else r
+        x = x * x
+        r = r * x if k8 else r
+        x = x * x
+        W[oo + j] = r * x if k16 else r
 
 
 @njit(**OPTS)
