@@ -94,3 +94,11 @@ def test_compiled_float32_inputs_and_homogeneous_positions():
         r = shade(st, a, b, kernel="compiled")
         assert np.abs(r.front - ref.front).max() <= 3e-5
         assert np.abs(r.back - ref.back).max() <= 3e-5
+
+
+def test_plan_for_defaults_are_what_shade_runs(kernel):
+    """The app shows plan_for(state, float32).describe(): the plan lightlab.shade runs."""
+    from lightlab.shading import plan_for
+    for name in ("S1", "S3"):
+        st = scenes.scene(name)
+        assert plan_for(st, np.float32) is shade(st, *scenes.vertices(8)).plan

@@ -174,8 +174,16 @@ def _compile(key) -> Plan:
 
 
 def plan_for(state, dtype=np.float32, terms=False, has_colors=False, specular_table=0,
-             kernel="numpy", power="exact") -> Plan:
-    """The cached plan of this state's structure (and of the evaluator that runs it)."""
+             kernel=None, power=None) -> Plan:
+    """The cached plan of this state's structure (and of the evaluator that runs it).
+    kernel/power None: what lightlab.shade chooses by default ($LIGHTLAB_KERNEL, else
+    compiled when numba is installed; power "poly" for compiled float32, else exact)."""
+    if kernel is None:
+        from lightlab.shading.compiled import choose
+        kernel = choose(None)
+    if power is None:
+        power = ("table" if specular_table else
+                 "poly" if kernel == "compiled" and np.dtype(dtype) == np.float32 else "exact")
     return _compile(structure_key(state, dtype, terms, has_colors, specular_table, kernel, power))
 
 
