@@ -17,6 +17,8 @@ EVALUATORS = {
     "fast-f32": lambda s, V, N: shade(s, V, N, dtype=np.float32, terms=True),
 }
 TOL = {"reference": 1e-12, "fast-f64": 1e-12, "fast-f32": 3e-6}
+# every test here runs once per evaluator (tests/conftest.py)
+pytestmark = pytest.mark.usefixtures("kernel")
 
 
 def issue_state(position):
@@ -108,7 +110,7 @@ def test_gl_position_whose_transform_overflows_is_stored_as_the_same_point():
     assert L.spot_direction[0] == -L.spot_direction[2] > 0
 
 
-SETTINGS = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+SETTINGS = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
 
 
 @SETTINGS

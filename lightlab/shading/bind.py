@@ -169,6 +169,8 @@ class Bound:
                 alpha = cm[:, 3]
             else:
                 alpha = self.mats[si].diffuse[3]
+            big = np.finfo(final.dtype).max            # a float64 alpha past float32: saturate
+            alpha = np.clip(alpha, -big, big)
             if out.unclamped is not None:
                 out.unclamped[side][s:e, 3] = alpha
             final[s:e, 3] = np.clip(alpha, 0.0, 1.0)

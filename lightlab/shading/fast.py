@@ -44,9 +44,13 @@ class _Work:
         return dict(v[0]), v[1], v[2]
 
 
+POWERS = ("exact", "poly", "poly-low", "table")
+
+
 def shade_fast(state, eye_positions, eye_normals, *, dtype=np.float32, terms=False,
-               colors=None, block=DEFAULT_BLOCK, specular_table=0):
+               colors=None, block=DEFAULT_BLOCK, specular_table=0, kernel=None, power=None):
     """See lightlab.shade."""
+    from lightlab.shading import compiled
     dt = np.dtype(dtype)
     if dt not in (np.dtype(np.float32), np.dtype(np.float64)):
         raise ValueError(f"dtype must be float32 or float64, got {dt}")
@@ -56,10 +60,28 @@ def shade_fast(state, eye_positions, eye_normals, *, dtype=np.float32, terms=Fal
         return _unlit(state, N, colors, dt)
     if specular_table and not (isinstance(specular_table, int) and 2 <= specular_table <= 65536):
         raise ValueError(f"specular_table must be an int in [2, 65536], got {specular_table!r}")
+    kernel = compiled.choose(kernel)
+    power = _power_mode(power, specular_table, kernel, dt)
+    if power == "table" and not specular_table:
+        specular_table = 256
     wide = dict(terms=terms, colors=colors, specular_table=specular_table)
     if dt == np.float32 and beyond_float32(state):
-        return _narrowed(shade_fast(state, V, n, dtype=np.float64, block=block, **wide), dt)
-    plan = plan_for(state, dt, terms, colors is not None, specular_table)
+        return _narrowed(shade_fast(state, V, n, dtype=np.float64, block=block, kernel=kernel,
+                                    **wide), dt)
+    plan = plan_for(state, dt, terms, colors is not None, specular_table, kernel, power)
+    if kernel == "compiled":
+        with np.errstate(over="ignore", under="ignore", divide="ignore", invalid="ignore"):
+            k = bind(plan, state, dt)
+            out = _Outputs(plan, N, dt, k)
+            extreme = compiled.shade_compiled(
+                plan, k, V, n, colors, out, dt,
+                lambda Fout: _finish_from_factors(plan, k, Fout, colors, out, N, dt,
+                                                  lambda a, b: _wider(state, V[a:b], n[a:b], dt, **wide)))
+            if extreme.size:                 # Decision "Extreme values": those rows by the reference
+                out.fill_rows(extreme, reference_shade(state, V[extreme], n[extreme],
+                                                       colors=None if colors is None
+                                                       else colors[extreme]))
+        return out.result(plan)
     # invalid: an inf/inf or inf - inf of a block past the dtype's range, which raises
     # Beyond and is redone wider (every such block; the tests check every output).
     with np.errstate(over="ignore", under="ignore", divide="ignore", invalid="ignore"):
@@ -73,6 +95,49 @@ def shade_fast(state, eye_positions, eye_normals, *, dtype=np.float32, terms=Fal
             except Beyond:                  # Decision "Extreme values": redo it wider
                 out.fill(s, e, _wider(state, V[s:e], n[s:e], dt, **wide))
     return out.result(plan)
+
+
+def _power_mode(power, specular_table, kernel, dt):
+    """The power's accuracy: "exact", "poly", "poly-low" (compiled only) or "table"."""
+    if specular_table:
+        if power not in (None, "table"):
+            raise ValueError(f"power={power!r} contradicts specular_table={specular_table}")
+        return "table"
+    if power is None:                         # the default: exact where it is cheap
+        return "poly" if kernel == "compiled" and dt == np.float32 else "exact"
+    if power not in POWERS:
+        raise ValueError(f"power must be one of {', '.join(POWERS)}, got {power!r}")
+    if power.startswith("poly") and (kernel != "compiled" or dt != np.float32):
+        raise ValueError(f"power={power!r} needs kernel='compiled' and dtype float32")
+    return power
+
+
+def _finish_from_factors(plan, k, Fout, colors, out, N, dt, wider):
+    """Colours (and terms) from the compiled kernel's factor rows, block by block, with
+    the numpy evaluator's accumulate, store_terms and finish."""
+    size = min(_block_size(plan), max(N, 1))
+    w = {"t": np.empty(size, dt), "t2": np.empty(size, dt)}
+    acc_buf = np.empty((k.n_acc, size), dt)
+    Kf = k.factors.K
+    for s in range(0, N, size):
+        e = min(s + size, N)
+        b = e - s
+        ww = {key: v[:b] for key, v in w.items()}
+        acc = acc_buf[:, :b]
+        F = Fout[:Kf, s:e]
+        cm = None if colors is None else _saturate(colors[s:e], dt)   # 1e300 -> max, not inf
+        k.factors.accumulate(F, acc, cm, ww["t"])
+        if out.terms is not None:
+            tv = {side: {name: arr[s:e] for name, arr in d.items()}
+                  for side, d in out.terms.items()}
+            k.factors.store_terms(F, tv, cm, ww["t"])
+            for j, lp in enumerate(plan.lights):
+                k.store_factor(tv, lp.index, "attenuation", Fout[Kf + 2 * j, s:e], None)
+                k.store_factor(tv, lp.index, "spot", Fout[Kf + 2 * j + 1, s:e], None)
+        try:
+            k.finish(acc, cm, out, s, e, ww)
+        except Beyond:                      # Decision "Extreme values": redo it wider
+            out.fill(s, e, wider(s, e))
 
 
 _F32_MAX = float(np.finfo(np.float32).max)
@@ -140,6 +205,18 @@ class _Outputs:
                     if key in ("emission", "scene_ambient") and arr.ndim == 1:
                         continue                     # a constant, the same for every block
                     arr[s:e] = _saturate(r.terms(side)[key], dt)
+
+    def fill_rows(self, idx, r):
+        """Rows idx (an index array) from a wider evaluation `r`, saturated to dt."""
+        for side, final in self.final.items():
+            dt = final.dtype
+            final[idx] = _saturate(getattr(r, side), dt)
+            if self.unclamped is not None:
+                self.unclamped[side][idx] = _saturate(r.unclamped(side), dt)
+                for key, arr in self.terms[side].items():
+                    if key in ("emission", "scene_ambient") and arr.ndim == 1:
+                        continue
+                    arr[idx] = _saturate(r.terms(side)[key], dt)
 
     def result(self, plan):
         f = self.final
