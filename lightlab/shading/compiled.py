@@ -9,13 +9,13 @@ evaluator's accumulate / store_terms / finish turn them into colours and terms.
 """
 from __future__ import annotations
 
-import math
 import os
 import threading
 import time
 
 import numpy as np
 
+from lightlab.shading.bind import _unit
 from lightlab.shading.result import FACTOR_MAX
 
 _STATE = {}
@@ -162,15 +162,6 @@ def _table(s, size, dt):
     t = PowerTable(s, size, dt)
     from lightlab.shading.vectors import FLUSH_BELOW
     return t.t0, t.dt, np.array([t.scale, t.top, FLUSH_BELOW[dt], 0.0], dt)
-
-
-def _unit(v):
-    v = np.asarray(v, dtype=np.float64)
-    m = np.max(np.abs(v))
-    if m == 0:
-        return np.zeros_like(v)
-    v = v / m
-    return v / math.sqrt(float(v @ v))
 
 
 def _inputs(V, n, dt):

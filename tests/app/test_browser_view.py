@@ -97,34 +97,30 @@ def gizmo_mask(pg, cam, W, H, radius=24):
     return mask
 
 
-def test_the_page_draws_what_lightlab_render_draws(pg, served):
+def assert_as_rendered(pg, served, img, what):
+    """The page's `img` against `lightlab render` of scene.json at its size (thresholds above)."""
     from lightlab.app.render import render_scene
-    img = scene_on(pg, served, "teapot", 8)
     H, W = img.shape[:2]
     sc = AppScene.from_dict(served.scene())
     ref = render_scene(sc, (W, H)).astype(int)
     keep = ~gizmo_mask(pg, sc.camera, W, H)
     d = np.abs(img.astype(int) - ref).max(axis=2)[keep]
     off, mean = float((d > 24).mean()), float(np.abs(img.astype(int) - ref)[keep].mean())
-    print(f"\npage vs lightlab render {W}x{H}: {100 * off:.2f}% of pixels off by > 24, "
+    print(f"\n{what}: page vs lightlab render {W}x{H}: {100 * off:.2f}% of pixels off by > 24, "
           f"mean |diff| {mean:.2f}")
     assert off <= 0.02 and mean < 1.5
 
 
+def test_the_page_draws_what_lightlab_render_draws(pg, served):
+    assert_as_rendered(pg, served, scene_on(pg, served, "teapot", 8), "teapot")
+
+
 def test_flat_shading_and_the_clear_colour_as_lightlab_render_draws_them(pg, served):
-    from lightlab.app.render import render_scene
     smooth = scene_on(pg, served, "sphere", 24)
     trigger(pg, "apply_code", "glShadeModel(GL_FLAT);\nglClearColor(0.1, 0.2, 0.3, 1.0);")
     wait_until(lambda: served.scene()["app"].get("shade_model") == "flat", "flat scene")
     img = settled(pg)
-    H, W = img.shape[:2]
-    sc = AppScene.from_dict(served.scene())
-    ref = render_scene(sc, (W, H)).astype(int)
-    keep = ~gizmo_mask(pg, sc.camera, W, H)
-    d = np.abs(img.astype(int) - ref).max(axis=2)[keep]
-    off, mean = float((d > 24).mean()), float(np.abs(img.astype(int) - ref)[keep].mean())
-    print(f"\nflat page vs lightlab render: {100 * off:.2f}% off by > 24, mean {mean:.2f}")
-    assert off <= 0.02 and mean < 1.5
+    assert_as_rendered(pg, served, img, "GL_FLAT sphere")
     assert np.abs(img[2, 2].astype(int) - [26, 51, 76]).max() <= 2     # the clear colour
     assert float((np.abs(img.astype(int) - smooth).max(axis=2) > 8).mean()) > 0.05  # facets
     trigger(pg, "apply_code", "glShadeModel(GL_SMOOTH);")
