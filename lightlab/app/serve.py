@@ -516,7 +516,6 @@ __all__ = ["add_arguments", "run", "make_server"]
 
 
 if __name__ == "__main__":          # python -m lightlab.app.serve [options]
-    import argparse
     _p = argparse.ArgumentParser(prog="lightlab serve")
     add_arguments(_p)
     sys.exit(run(_p.parse_args()))

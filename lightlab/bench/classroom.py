@@ -357,8 +357,6 @@ async def _bench(n_sessions, seconds, rate, extra, progress, browser=True, start
         pw = page = None
         if browser:
             from playwright.async_api import async_playwright
-
-            from lightlab.bench.browser import launch
             pw = await async_playwright().start()
             b = await launch(pw)
             page = await (await b.new_context(viewport={"width": 1100, "height": 760})).new_page()
