@@ -117,11 +117,13 @@ def test_the_page_draws_what_lightlab_render_draws(pg, served):
 
 def test_flat_shading_and_the_clear_colour_as_lightlab_render_draws_them(pg, served):
     smooth = scene_on(pg, served, "sphere", 24)
-    trigger(pg, "apply_code", "glShadeModel(GL_FLAT);\nglClearColor(0.1, 0.2, 0.3, 1.0);")
+    trigger(pg, "apply_code", "glEnable(GL_LIGHTING);\nglEnable(GL_LIGHT0);\n"
+            "glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_TRUE);\nglShadeModel(GL_FLAT);\n"
+            "glClearColor(0.1, 0.2, 0.3, 1.0);")
     wait_until(lambda: served.scene()["app"].get("shade_model") == "flat", "flat scene")
     img = settled(pg)
     assert_as_rendered(pg, served, img, "GL_FLAT sphere")
-    assert np.abs(img[2, 2].astype(int) - [26, 51, 76]).max() <= 2     # the clear colour
+    assert np.abs(img[20, 20].astype(int) - [26, 51, 76]).max() <= 2   # the clear colour
     assert float((np.abs(img.astype(int) - smooth).max(axis=2) > 8).mean()) > 0.05  # facets
     trigger(pg, "apply_code", "glShadeModel(GL_SMOOTH);")
     wait_until(lambda: served.scene()["app"].get("shade_model", "smooth") == "smooth", "smooth")

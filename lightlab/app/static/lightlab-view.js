@@ -234,6 +234,14 @@
       }
     };
     window.trame.state.watch(["lab_camera"], (c) => applyCamera(c));
+    const background = (bg) => {                     // glClearColor of pasted or run code
+      if (Array.isArray(bg) && bg.length >= 3) {
+        sb.renderer.setBackground(bg[0], bg[1], bg[2]);
+        sb.render();
+      }
+    };
+    window.trame.state.watch(["lab_background"], background);
+    background(window.trame.state.get("lab_background"));
     sb.activeCamera.onModified(cameraModified);
     window.trame.state.watch(["lab_front", "lab_back", "lab_colors_rev"], (front, back, rev) => {
       L.arrivals.push([rev, performance.now()]);
