@@ -500,9 +500,10 @@ def _load_note() -> str:
         la = os.getloadavg()
     except OSError:
         return ""
+    busy = la[0] > 0.5 * (os.cpu_count() or 1)        # more than half the cores already busy
     return (f"Load average {la[0]:.1f} / {la[1]:.1f} / {la[2]:.1f} (1 / 5 / 15 min) when the "
-            "bench started: the machine's cores are shared with other work, so these figures "
-            "are on a loaded machine.")
+            "bench started" + (": the cores were shared with other work, so these figures are "
+                               "on a loaded machine." if busy else " (a quiet machine)."))
 
 
 def run_classroom(args) -> int:
