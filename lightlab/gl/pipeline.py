@@ -12,7 +12,6 @@ from __future__ import annotations
 import numpy as np
 
 from lightlab.gl import constants as C
-from lightlab.gl.matrices import from_column_major, rotate, scale, translate
 
 GL_COLOR_CLEAR_VALUE = 0x0C22
 GL_VIEWPORT = 0x0BA2
@@ -114,22 +113,21 @@ class PipelineMixin:
         M = frustum(*map(float, (l, r, b, t, n, f)))
         self._matrix_op(lambda top: top @ M)
 
+    # GL 1.0's double forms: the float forms' transforms (lightlab's matrices are float64)
     def glTranslated(self, x, y, z):
-        self._matrix_op(lambda top: top @ translate(x, y, z))
+        self.glTranslatef(x, y, z)
 
     def glScaled(self, x, y, z):
-        self._matrix_op(lambda top: top @ scale(x, y, z))
+        self.glScalef(x, y, z)
 
     def glRotated(self, angle, x, y, z):
-        self._matrix_op(lambda top: top @ rotate(angle, x, y, z))
+        self.glRotatef(angle, x, y, z)
 
     def glLoadMatrixd(self, m):
-        M = from_column_major(m)
-        self._matrix_op(lambda _: M)
+        self.glLoadMatrixf(m)
 
     def glMultMatrixd(self, m):
-        M = from_column_major(m)
-        self._matrix_op(lambda top: top @ M)
+        self.glMultMatrixf(m)
 
     # -- current values: the other forms --------------------------------------------------------
     def glNormal3d(self, x, y, z):
