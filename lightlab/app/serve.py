@@ -20,6 +20,7 @@ import webbrowser
 from lightlab.display import has_display
 
 log = logging.getLogger("lightlab.app")
+COMPILE_NOTE_AFTER_S = 4.0  # the kernels still compiling after this: tell the user why
 STALE_RETRY_S = 0.01      # re-ask for a frame still being encoded after this (trame-vtk: 0.5 s)
 SETTLE_S = 0.15           # push the final frame again this long after the last change
 STALE_POLL_S = 0.01       # ask for a frame still being encoded this often ...
@@ -91,7 +92,14 @@ def run(args) -> int:
         print(f"lightlab serve: --port must be in 0..65535 (got {args.port})", file=sys.stderr)
         return 2
     from lightlab.shading import compiled
-    compiled.warm_up(background=True)   # compile or load the kernels while the app starts
+    warming = compiled.warm_up(background=True)   # compile or load the kernels meanwhile
+    if warming is not None:                       # a first start compiles: say why it waits
+        import threading
+        note = threading.Timer(COMPILE_NOTE_AFTER_S, lambda: warming.is_alive() and print(
+            "lightlab: compiling the shading kernels (first start only, about 30 s; later "
+            "starts load them from numba's cache)", flush=True))
+        note.daemon = True                        # never keeps a failed start waiting
+        note.start()
     from lightlab.app import classroom, files
     if getattr(args, "classroom", False) and args.print_launcher_config:   # for elsewhere
         try:
