@@ -1,6 +1,7 @@
 """`lightlab render` and `lightlab serve` (plain and classroom) answer ordinary mistakes
 with one line and an exit code (issue 21): busy ports, output folders, unreadable
 inputs, state schemas. Real subprocesses; a busy port is a socket bound here first."""
+import functools
 import json
 import os
 import socket
@@ -16,23 +17,10 @@ pytest.importorskip("pyvista")
 
 from lightlab.app.scene_model import AppScene  # noqa: E402
 
-ENV = {**os.environ, "PYTHONUNBUFFERED": "1"}
-ENV.pop("DISPLAY", None)
+import cliproc  # noqa: E402
+from cliproc import ENV, one_line  # noqa: E402
 
-
-def lightlab(*args, env=None, timeout=90):
-    return subprocess.run([sys.executable, "-m", "lightlab.cli", *map(str, args)],
-                          capture_output=True, text=True, timeout=timeout, env=env or ENV)
-
-
-def one_line(r, *needles, rc=2):
-    assert r.returncode == rc, (r.returncode, r.stderr)
-    assert "Traceback" not in r.stderr, r.stderr
-    lines = r.stderr.strip().splitlines()
-    assert len(lines) == 1, r.stderr
-    for n in needles:
-        assert n in lines[0], lines[0]
-    return lines[0]
+lightlab = functools.partial(cliproc.lightlab, timeout=90)   # serve and render start slower
 
 
 @pytest.fixture
