@@ -109,8 +109,13 @@ class Student:
         full = await self.call("trame.state.get", [], timeout=timeout)
         self.state.update(full.get("state", {}))
         mesh = self.state.get("lab_mesh") or {}
-        self.colors_rev = int(self.state.get("lab_colors_rev") or 0)
+        self.colors_rev = rev = int(self.state.get("lab_colors_rev") or 0)
         await self.call("trame.lifecycle.update", ["client_connected"], timeout=timeout)
+        # a new page gets the mesh again with the colours of now (server.py fresh_page); that
+        # push may come after the call's answer: wait for it, so that a colour push after our
+        # first change is the change's own (a late one looked like a wrong answer)
+        await self.wait_colors(rev, min(timeout, 10.0))
+        mesh = self.state.get("lab_mesh") or mesh
         return mesh
 
     async def open(self, launcher_url: str, timeout=300.0) -> dict:

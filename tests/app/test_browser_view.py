@@ -193,3 +193,35 @@ def test_bad_camera_messages_are_refused_and_change_nothing(pg, served):
     trigger(pg, "view_camera", good)
     wait_until(lambda: served.scene()["app"]["camera"]["position"] == good["position"], "camera")
     assert json.loads(served.get("lightlab/health"))["ok"]
+
+
+_COUNT_FRAMES = """() => {
+  if (!window.__frames) {
+    window.__frames = 0;
+    for (const C of [window.WebGL2RenderingContext, window.WebGLRenderingContext]) {
+      if (!C) continue;
+      const clear = C.prototype.clear;
+      C.prototype.clear = function (...a) { window.__frames += 1; return clear.apply(this, a); };
+    }
+  }
+  window.__frames = 0;
+}"""
+
+
+def test_text_on_the_page_does_not_redraw_the_view_and_a_change_draws_it_once(pg, served):
+    """Every state change re-renders the page's layout; the view's props must survive that
+    (lightlab-view.js `stable`), or each status line or message costs a whole render of
+    the mesh (hundreds of ms for 100k vertices in software GL)."""
+    from browserkit import drawn
+    scene_on(pg, served, "sphere", 24)
+    pg.evaluate(_COUNT_FRAMES)
+    for key, text in (("view_status", "a status"), ("message", "a message"), ("plan_text", "x")):
+        pg.evaluate("([k, v]) => window.trame.state.set(k, v)", [key, text])
+    time.sleep(1.0)
+    assert pg.evaluate("() => window.__frames") == 0, "a text change drew the view"
+    rev = drawn(pg)
+    pg.evaluate("() => window.trame.state.set('l0_diffuse_1', 0.37)")
+    pg.wait_for_function("(r) => window.lightlabView.drawn.some(d => d[0] > r)", arg=rev)
+    drawn(pg)
+    time.sleep(1.5)                                   # the status line and description come later
+    assert pg.evaluate("() => window.__frames") == 1, "one slider change, one frame"

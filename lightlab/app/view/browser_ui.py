@@ -40,15 +40,21 @@ def module() -> dict:
     return {"serve": {"__lightlab": str(STATIC)}, "scripts": [SCRIPT, LINKS_SCRIPT]}
 
 
+def stable(key, literal):
+    """A template prop expression whose object stays the same while its contents do
+    (lightlab-view.js `stable`: a layout re-render must not re-render the view)."""
+    return (f"utils.lightlab.stable({key!r}, {literal})",)
+
+
 def _mesh(face):
     """One of the two representations of the mesh (same points, own colours)."""
     culling = "backfaceCulling: lab_two_side" if face == "front" else "frontfaceCulling: true"
     visible = "true" if face == "front" else "lab_two_side"
     with vtk_widgets.VtkGeometryRepresentation(
             id=f"mesh-{face}", v_if="lab_mesh",
-            actor=(f"{{scale: lab_scale, visibility: {visible}, pickable: false}}",),
-            mapper=("{scalarVisibility: true, colorMode: 0}",),
-            property=(f"{{{UNLIT}, {culling}}}",)):
+            actor=stable(f"{face}-actor", f"{{scale: lab_scale, visibility: {visible}, pickable: false}}"),
+            mapper=stable("unlit-mapper", "{scalarVisibility: true, colorMode: 0}"),
+            property=stable(f"{face}-property", f"{{{UNLIT}, {culling}}}")):
         with vtk_widgets.VtkPolyData(f"lab_{face}_poly",
                                      points=("utils.lightlab.f32(lab_mesh.points)",),
                                      polys=("utils.lightlab.u32(lab_mesh.polys)",)):
@@ -66,8 +72,9 @@ def _context(face):
               else "(lab_context_back || lab_context_front)")
     with vtk_widgets.VtkGeometryRepresentation(
             id=f"context-{face}", v_if="lab_context && lab_context_front && program_show_context",
-            actor=("{pickable: false}",), mapper=("{scalarVisibility: true, colorMode: 0}",),
-            property=(f"{{{UNLIT}, {culling}}}",)):
+            actor=stable("unpickable", "{pickable: false}"),
+            mapper=stable("unlit-mapper", "{scalarVisibility: true, colorMode: 0}"),
+            property=stable(f"context-{face}-property", f"{{{UNLIT}, {culling}}}")):
         with vtk_widgets.VtkPolyData(f"lab_context_{face}_poly",
                                      points=("utils.lightlab.f32(lab_context.points)",),
                                      polys=("utils.lightlab.u32(lab_context.polys)",)):
@@ -97,14 +104,15 @@ def view(server):
             g = f"lab_gizmos[{i}]"
             with vtk_widgets.VtkGeometryRepresentation(
                     id=f"gizmo-{i}", v_if=f"lab_gizmos && {g}",
-                    actor=(f"{{position: {g}.c, pickable: false}}",),
-                    property=(f"{{color: {g}.rgb, ambient: 0.6, diffuse: 0.4}}",)):
+                    actor=stable(f"gizmo-{i}-actor", f"{{position: {g}.c, pickable: false}}"),
+                    property=stable(f"gizmo-{i}-property",
+                                    f"{{color: {g}.rgb, ambient: 0.6, diffuse: 0.4}}")):
                 vtk_widgets.VtkAlgorithm(vtk_class="vtkSphereSource",
-                                         state=("{radius: lab_gizmo_radius, thetaResolution: 16,"
-                                                " phiResolution: 8}",))
+                                         state=stable("gizmo-sphere", "{radius: lab_gizmo_radius, "
+                                                      "thetaResolution: 16, phiResolution: 8}"))
         with vtk_widgets.VtkGeometryRepresentation(id="probe-arrows", v_if="lab_arrows",
-                                                   actor=("{pickable: false}",),
-                                                   property=(f"{{{UNLIT}}}",)):
+                                                   actor=stable("unpickable", "{pickable: false}"),
+                                                   property=stable("arrows-property", f"{{{UNLIT}}}")):
             with vtk_widgets.VtkPolyData("lab_arrows_poly",
                                          points=("utils.lightlab.f32(lab_arrows.points)",),
                                          polys=("utils.lightlab.u32(lab_arrows.polys)",)):

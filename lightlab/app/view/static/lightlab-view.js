@@ -3,7 +3,8 @@
 // The page draws the mesh with vue-vtk-js (trame-vtk's VtkView) from trame state: points and
 // triangles once per mesh, uint8 RGB colours per change (msgpack bytes -> Uint8Array). This
 // script adds what the components do not do:
-// - typed views of the byte arrays for the templates (utils.lightlab.f32 / u32 / u8);
+// - typed views of the byte arrays for the templates (utils.lightlab.f32 / u32 / u8), and
+//   stable props (utils.lightlab.stable: a re-rendered layout does not re-render the view);
 // - the camera: the server's camera (state lab_camera) is applied when it changes (and instead
 //   of vtk.js's reset at mount); the browser's camera changes are sent to the server
 //   (trigger view_camera), at most one per CAMERA_EVERY_MS, the last one always;
@@ -46,6 +47,20 @@
       return false;
     }
   }
+  // A template's object literal ({scale: lab_scale, ...}) is a new object at every re-render
+  // of the layout, which any state change causes (the status line, a message); vue-vtk-js
+  // takes a new object as a changed prop and renders the whole view again (in software GL,
+  // hundreds of ms for a 100k mesh). stable(key, obj) hands back the object it gave last
+  // time for `key` while its contents are the same.
+  const stableCache = new Map();
+  function stable(key, obj) {
+    const json = JSON.stringify(obj);
+    const hit = stableCache.get(key);
+    if (hit && hit[0] === json) return hit[1];
+    stableCache.set(key, [json, obj]);
+    return obj;
+  }
+
   function installUtils() {
     const t = window.trame;
     if (t && t.utils && !t.utils.lightlab) {
@@ -53,6 +68,7 @@
         f32: (b) => typed(Float32Array, b),
         u32: (b) => typed(Uint32Array, b),
         u8: (b) => typed(Uint8Array, b),
+        stable,
         webgl: hasWebGL(),
       };
     }
