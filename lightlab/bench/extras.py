@@ -61,12 +61,14 @@ def ui_sphere_inputs():
 
 
 def ui_sphere_ms(runs=7):
-    """Median ms of lightlab.shade on the --ui sphere per evaluator (float32, as the app)."""
+    """Median ms of lightlab.shade on the --ui sphere per evaluator (float32, as the app).
+    Compiled first: the app never runs the numpy evaluator, whose large temporaries and
+    threads would still be settling when the compiled calls are timed."""
     from lightlab.bench.timing import median_seconds
     from lightlab.shading import compiled, shade
     state, p, n = ui_sphere_inputs()
     out = {"vertices": int(len(p))}
-    for kernel in ("numpy", "compiled"):
+    for kernel in ("compiled", "numpy"):
         if kernel == "compiled" and not compiled.available():
             continue
         out[kernel] = 1e3 * median_seconds(lambda: shade(state, p, n, kernel=kernel), runs)

@@ -13,9 +13,6 @@ import importlib
 import os
 import sys
 
-# The core's only BLAS call is a tiny (rows x factors) matrix product per block;
-# OpenBLAS threads only add synchronisation to it (measured), so one thread.
-os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 # (No display: `import lightlab` already picked VTK's EGL window, lightlab/display.py.)
 
 COMMANDS = {
@@ -51,6 +48,8 @@ def main(argv=None) -> int:
     traceback and a line saying so and where to report it."""
     argv = list(sys.argv[1:] if argv is None else argv)
     cmd = "lightlab " + (argv[0] if argv and argv[0] in COMMANDS else "serve")
+    from lightlab import blas
+    blas.one_thread()                      # lightlab/blas.py
     try:
         rc = _dispatch(argv)
         sys.stdout.flush()                 # a closed pipe shows here, not at interpreter exit

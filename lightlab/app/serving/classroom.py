@@ -410,7 +410,7 @@ def run(args) -> int:
     own_logs = args.log_dir is None
     log_dir = Path(tempfile.mkdtemp(prefix="lightlab-classroom-")) if own_logs else Path(args.log_dir)
     log_dir.mkdir(parents=True, exist_ok=True)
-    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")   # the sessions it starts (lightlab/blas.py)
     forker, sock_dir = None, None
     if not getattr(args, "server_render", False):     # browser-drawn: no render window to fork
         sock_dir = Path(tempfile.mkdtemp(prefix="lightlab-fork-"))

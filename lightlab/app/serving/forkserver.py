@@ -114,7 +114,8 @@ def _session(server, args, req, conn) -> int:
 
 
 def main(argv=None) -> int:
-    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+    from lightlab import blas
+    blas.one_thread()                      # lightlab/blas.py
     from lightlab.app.serving import session
     p = argparse.ArgumentParser(prog="python -m lightlab.app.serving.forkserver")
     p.add_argument("--socket", required=True)

@@ -44,7 +44,8 @@ def add_arguments(p):
 
 def main(argv=None) -> int:
     import shlex
-    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+    from lightlab import blas
+    blas.one_thread()                      # lightlab/blas.py
     os.environ["TRAME_WS_HEART_BEAT"] = "0"     # see the module docstring (wslink: < 1 = off)
     argv = list(sys.argv[1:] if argv is None else argv)
     argv += shlex.split(os.environ.get("LIGHTLAB_JUPYTER_ARGS", ""))

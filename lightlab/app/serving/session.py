@@ -242,7 +242,8 @@ def run(args) -> int:
 
 
 def main(argv=None) -> int:
-    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+    from lightlab import blas
+    blas.one_thread()                      # lightlab/blas.py
     p = argparse.ArgumentParser(prog="python -m lightlab.app.serving.session",
                                 description="one classroom session (started by the launcher)")
     add_arguments(p)

@@ -75,8 +75,9 @@ class Access:
         lab = self.lab
         front, back = lab.view.colors()
         term = self.state.term if isinstance(self.state.term, str) else ""
-        return describe.facts(lab.mesh, lab.scene, lab.view.view_matrix(), front, back,
-                              lab.view.two_side, term)
+        v = lab.view.view_matrix()
+        return describe.facts(lab.mesh, lab.scene, v, front, back, lab.view.two_side, term,
+                              eye=lab.view.shaded_eye_geometry(lab.scene, v))
 
     def describe(self, announce=True):
         """Describe the view now: view_text always, view_news when `announce`."""

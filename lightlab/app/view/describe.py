@@ -58,11 +58,12 @@ def light_kinds(state) -> list:
     return out
 
 
-def facts(mesh, scene, view, front, back=None, two_side=False, term="") -> Facts:
+def facts(mesh, scene, view, front, back=None, two_side=False, term="", eye=None) -> Facts:
     """The Facts of `mesh` drawn with uint8 RGB `front` (and `back` on back-facing
-    vertices when `two_side`) for `scene` seen with view matrix `view`."""
-    p, n = scene.eye_geometry(mesh.points, mesh.normals, view)
-    facing = np.einsum("ij,ij->i", n, -p) > 0
+    vertices when `two_side`) for `scene` seen with view matrix `view`. `eye`: the
+    eye-space (points, normals) for that view if the caller has them (the shading's)."""
+    p, n = eye if eye is not None else scene.eye_geometry(mesh.points, mesh.normals, view)
+    facing = _dot_rows(n, -p) > 0
     ahead = p[:, 2] < 0                          # in front of the eye
     seen = facing & ahead
     st = scene.state
@@ -71,25 +72,23 @@ def facts(mesh, scene, view, front, back=None, two_side=False, term="") -> Facts
               n_facing=int(seen.sum()), mean=0.0)
     inside = ~facing & ahead
     if two_side and back is not None and inside.any():    # back faces: the back colours
-        f.back_mean = float((np.asarray(back, dtype=np.float64)[inside] / 255.0 @ LUMA).mean())
+        f.back_mean = float(_luma(back)[inside].mean())
     if not seen.any():
         return f
     idx = np.nonzero(seen)[0]
-    c = np.asarray(front, dtype=np.float64)[idx] / 255.0
-    y = c @ LUMA
+    front = np.asarray(front)
+    y = _luma(front)[idx]
     f.mean = float(y.mean())
-    hi, lo = int(np.argmax(y)), int(np.argmin(y))
-    f.brightest = (int(idx[hi]), tuple(round(float(v), 2) for v in c[hi]))
-    f.darkest = (int(idx[lo]), tuple(round(float(v), 2) for v in c[lo]))
-    sx, sy = p[idx, 0] / -p[idx, 2], p[idx, 1] / -p[idx, 2]     # perspective screen position
-    col = _third(sx)
-    row = 2 - _third(sy)                                        # screen y grows upwards
-    cells = {}
-    for r in range(3):
-        for k in range(3):
-            m = (row == r) & (col == k)
-            if m.sum() >= MIN_CELL:
-                cells[cell_name(r, k)] = float(y[m].mean())
+    hi, lo = int(idx[np.argmax(y)]), int(idx[np.argmin(y)])
+    f.brightest = (hi, tuple(round(float(v) / 255.0, 2) for v in front[hi]))
+    f.darkest = (lo, tuple(round(float(v) / 255.0, 2) for v in front[lo]))
+    z = -np.asarray(p[idx, 2], dtype=np.float64)
+    sx, sy = p[idx, 0] / z, p[idx, 1] / z                      # perspective screen position
+    cell = 3 * (2 - _third(sy)) + _third(sx)                    # screen y grows upwards
+    count = np.bincount(cell, minlength=9)
+    total = np.bincount(cell, weights=y, minlength=9)
+    cells = {cell_name(r, k): float(total[3 * r + k] / count[3 * r + k])
+             for r in range(3) for k in range(3) if count[3 * r + k] >= MIN_CELL}
     f.cells = cells
     if cells:
         hi_m, lo_m = max(cells.values()), min(cells.values())
@@ -97,6 +96,18 @@ def facts(mesh, scene, view, front, back=None, two_side=False, term="") -> Facts
         f.dark_cell = _names([k for k, m in cells.items() if m <= lo_m + TIE])
         f.bright_cell_mean, f.dark_cell_mean = hi_m, lo_m
     return f
+
+
+def _dot_rows(a, b):
+    """Row-wise a · b (no BLAS call: its threads would spin beside the shading's)."""
+    return a[:, 0] * b[:, 0] + a[:, 1] * b[:, 1] + a[:, 2] * b[:, 2]
+
+
+def _luma(u8):
+    """Rec. 709 luma of every uint8 RGB row, 0..1 (float64; a masked (N, 3) array costs
+    more than this whole pass)."""
+    c = np.asarray(u8)
+    return (c[:, 0] * LUMA[0] + c[:, 1] * LUMA[1] + c[:, 2] * LUMA[2]) / 255.0
 
 
 def _names(cells) -> str:

@@ -82,6 +82,12 @@ class Shading:
             return last[2]
         return None
 
+    def shaded_eye_geometry(self, scene: AppScene, v):
+        """The eye-space (points, normals) the current colours were shaded with, if they
+        are for view matrix `v` and the scene's scale; else None. Shared: read only."""
+        key = (np.asarray(v, np.float64).tobytes(), tuple(scene.scale))
+        return self._eye if getattr(self, "_eye_key", None) == key else None
+
     def shade_into(self, scene: AppScene, v, front, back):
         """Shade with view matrix `v` into `front` (and `back` with TWO_SIDE on).
         Returns (timings in ms, the ShadeResult, whether two-sided colours are shown)."""
