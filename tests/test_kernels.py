@@ -102,3 +102,23 @@ def test_plan_for_defaults_are_what_shade_runs(kernel):
     for name in ("S1", "S3"):
         st = scenes.scene(name)
         assert plan_for(st, np.float32) is shade(st, *scenes.vertices(8)).plan
+
+
+def test_the_compiled_uint8_colours_are_numpys_round_half_up():
+    """kernels.rgb8 (the app's colour bytes) against numpy's c * 255 + 0.5 truncated, in
+    float32, at every level's centre and just either side of every rounding boundary."""
+    from lightlab.shading import compiled
+    if not compiled.available():
+        pytest.skip("numba not installed")
+    k = np.arange(256, dtype=np.float32) / np.float32(255)
+    edge = k + np.float32(0.5 / 255)
+    vals = np.concatenate([k, np.nextafter(edge, np.float32(0)), np.nextafter(edge, np.float32(2)),
+                           np.random.default_rng(3).random(5000, dtype=np.float32)])
+    C = np.clip(np.stack([vals, vals[::-1], np.roll(vals, 7), np.ones_like(vals)], 1), 0, 1)
+    want = np.empty((len(C), 3), np.float32)
+    np.multiply(C[:, :3], 255.0, out=want)
+    want += 0.5
+    got = np.zeros((len(C), 3), np.uint8)
+    assert compiled.rgb8(C, got)
+    assert np.array_equal(got, want.astype(np.uint8))
+    assert not compiled.rgb8(C.astype(np.float64), got)         # not its kind: numpy's path

@@ -141,6 +141,10 @@ def run_ui(args) -> int:
     print(f"  server CPU per change {server['cpu_ms_per_change']:.1f} ms (the serve process, /proc); "
           f"shading {server['shade_ms']:.1f} ms wall, {server['shade_cpu_ms']:.1f} ms CPU "
           f"(last change); colours {server['colour_bytes']:,} bytes per change (front + back)")
+    want = 1.3 * server["shade_cpu_ms"] + 5.0
+    print(f"  [{'PASS' if server['cpu_ms_per_change'] <= want else 'MISS'}: server CPU per change "
+          f"<= 1.3 x shading CPU + 5 ms = {want:.1f} ms] (CPU against CPU: the shading runs on "
+          f"all cores, so its wall time is less)")
     if args.json:
         with open(args.json, "w") as f:
             json.dump({"changes": len(drawn), "p50_ms": pct(drawn, 50), "p95_ms": pct(drawn, 95),

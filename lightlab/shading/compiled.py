@@ -62,6 +62,17 @@ def describe_runtime() -> str:
     return f"numba {numba.__version__}, {_STATE['threads']} thread(s)"
 
 
+def rgb8(colors, out) -> bool:
+    """out[:, :3] = uint8(colors[:, :3] * 255 + 0.5) for float32 (N, 3|4) colours in
+    [0, 1], compiled (one pass instead of numpy's three); False (nothing written) when
+    numba is missing or the arrays are not of that kind."""
+    if not (available() and colors.dtype == np.float32 and out.dtype == np.uint8
+            and colors.ndim == 2 and colors.shape[1] >= 3 and out.shape == (colors.shape[0], 3)):
+        return False
+    _kernels().rgb8(colors, out)
+    return True
+
+
 # -- packing ----------------------------------------------------------------------------
 def _homogeneous_unit(P):
     """P (x, y, z, w) divided by its largest |component| (all finite, max 1)."""

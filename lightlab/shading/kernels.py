@@ -682,3 +682,14 @@ def run(cstart, cend, V, n, LF, LC, LCc, G, S, Sc, T0, TD, TK, NZR, NZK, NZV, TR
             for r in range(G[NFACT]):
                 for j in range(b):
                     Fout[r, s0 + j] = F[r * B + j]
+
+
+@njit(**OPTS)
+def rgb8(C, out):
+    """out[i, :3] = uint8(C[i, :3] * 255 + 0.5) in C's float type: GL's fixed-point
+    conversion of colours in [0, 1] (as lightlab.app.view.plotter.to_rgb8), one pass."""
+    k, h = C.dtype.type(255.0), C.dtype.type(0.5)
+    for i in range(C.shape[0]):
+        for c in range(3):
+            out[i, c] = np.uint8(C[i, c] * k + h)
+

@@ -10,7 +10,7 @@ import threading
 import numpy as np
 
 from lightlab.shading import shade
-from lightlab.shading.compiled import available
+from lightlab.shading.compiled import available, rgb8
 from lightlab.state import LightingState
 
 
@@ -30,6 +30,7 @@ def warm_up(dtypes=(np.float32,), inputs=(np.float32, np.float64), background=Fa
             N = np.tile(np.array([0, 0, 1], it), (4, 1))
             for d in dtypes:
                 shade(s, V, N, dtype=d, kernel="compiled")
+        rgb8(np.zeros((4, 4), np.float32), np.zeros((4, 3), np.uint8))   # the app's colours
     if background:
         t = threading.Thread(target=work, name="lightlab-kernel-warm-up", daemon=True)
         t.start()

@@ -46,7 +46,12 @@ class Camera:
     view_angle: float = 30.0
 
     def view_matrix(self) -> np.ndarray:
-        return look_at(self.position, self.focal_point, self.view_up)
+        """look_at of the camera (remembered while position, focal point and up stay)."""
+        key = (tuple(self.position), tuple(self.focal_point), tuple(self.view_up))
+        hit = self.__dict__.get("_view")
+        if hit is None or hit[0] != key:
+            hit = self.__dict__["_view"] = (key, look_at(*key))
+        return hit[1].copy()
 
     def to_dict(self) -> dict:
         return {"position": list(self.position), "focal_point": list(self.focal_point),

@@ -53,6 +53,9 @@ def palette_css(stops: int = 16) -> str:
 
 def to_rgb8(colors, out_float, out_u8) -> None:
     """(N,4) floats in [0,1] -> (N,3) uint8 by round(c * 255), GL's fixed-point conversion."""
+    from lightlab.shading import compiled
+    if compiled.rgb8(colors, out_u8):          # the same arithmetic, one compiled pass
+        return
     np.multiply(colors[:, :3], 255.0, out=out_float)
     out_float += 0.5
     out_u8[...] = out_float        # truncation of c*255 + 0.5 = round half up
