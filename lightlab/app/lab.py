@@ -6,6 +6,7 @@ method returns the UI values to push and a message; none raises on bad input
 """
 from __future__ import annotations
 
+import collections
 import json
 import logging
 import time
@@ -43,6 +44,7 @@ class Lab:
         self.dirty = False
         self._last_view = None
         self.timing = {}
+        self.shade_cpu_ms = collections.deque(maxlen=200)   # the last recomputes' (benches)
         self.refresh()
         if self.server_render:
             # Camera motion (interactor, widgets, resets): recompute just before each render.
@@ -65,6 +67,8 @@ class Lab:
         v = self.view.view_matrix()
         self.timing = dict(self.view.update(self.scene, v))
         self.timing["update_ms"] = 1e3 * (time.perf_counter() - t)
+        if "shade_cpu_ms" in self.timing:
+            self.shade_cpu_ms.append(self.timing["shade_cpu_ms"])
         self._last_view = v
         return self.timing
 

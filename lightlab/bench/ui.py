@@ -115,6 +115,9 @@ def measure(changes=60, warmup=5, progress=True):
     server = {"cpu_ms_per_change": 1e3 * cpu / changes, "n_vertices": health["n_vertices"],
               "shade_ms": health["timing"].get("shade_ms"),
               "shade_cpu_ms": health["timing"].get("shade_cpu_ms"),
+              # the median over the measured changes (the health's last ones)
+              "shade_cpu_ms_median": float(np.median(
+                  (health.get("shade_cpu_ms_recent") or [np.nan])[-changes:])),
               "colour_bytes": sizes["front"] + sizes["back"]}
     return out, server
 
@@ -141,10 +144,11 @@ def run_ui(args) -> int:
     print(f"  server CPU per change {server['cpu_ms_per_change']:.1f} ms (the serve process, /proc); "
           f"shading {server['shade_ms']:.1f} ms wall, {server['shade_cpu_ms']:.1f} ms CPU "
           f"(last change); colours {server['colour_bytes']:,} bytes per change (front + back)")
-    want = 1.3 * server["shade_cpu_ms"] + 5.0
+    want = 1.3 * server["shade_cpu_ms_median"] + 5.0
     print(f"  [{'PASS' if server['cpu_ms_per_change'] <= want else 'MISS'}: server CPU per change "
-          f"<= 1.3 x shading CPU + 5 ms = {want:.1f} ms] (CPU against CPU: the shading runs on "
-          f"all cores, so its wall time is less)")
+          f"<= 1.3 x shading CPU + 5 ms = {want:.1f} ms] (shading CPU: the median over the "
+          f"measured changes, {server['shade_cpu_ms_median']:.1f} ms; CPU against CPU, as the "
+          "shading runs on all cores)")
     if args.json:
         with open(args.json, "w") as f:
             json.dump({"changes": len(drawn), "p50_ms": pct(drawn, 50), "p95_ms": pct(drawn, 95),

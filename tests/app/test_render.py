@@ -152,3 +152,26 @@ def test_render_scene_errors(tmp_path, args, needle):
     r, out = _render(tmp_path, "bad", *args)
     assert r.returncode == 2 and needle in r.stderr, r.stderr
     assert not out.exists()
+
+
+def test_a_view_updated_again_draws_the_new_colours():
+    """A LabView re-shaded in place (server render, small multiples, A/B) must draw its new
+    colours, exactly as a fresh view of the new scene does: the colour arrays are written by
+    compiled code, which VTK does not see unless told (plotter.to_rgb8)."""
+    from lightlab.app.scene import meshes
+    from lightlab.app.view.plotter import LabView
+    from lightlab.app.view.render import render_scene
+    sc = AppScene.default()
+    mesh = meshes.builtin("sphere", 24)
+    view = LabView(mesh, size=(200, 150))
+    try:
+        view.set_camera(sc.camera)
+        view.update(sc)
+        before = view.screenshot()
+        sc.state.lights[0].diffuse = (0.0, 0.0, 1.0, 1.0)
+        view.update(sc)
+        after = view.screenshot()
+    finally:
+        view.close()
+    assert (np.abs(before.astype(int) - after).max(axis=2) > 8).mean() > 0.1
+    assert np.array_equal(after, render_scene(sc, (200, 150), mesh))

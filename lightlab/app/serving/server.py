@@ -329,6 +329,7 @@ def add_routes(app, lab_server):
     async def health(_request):
         return web.json_response({"ok": True, "n_vertices": lab.mesh.n_vertices,
                                   "timing": lab.timing, "colors_rev": state.lab_colors_rev,
+                                  "shade_cpu_ms_recent": list(lab.shade_cpu_ms),
                                   "pending": bool(lab.dirty or lab_server.pending["render"]),
                                   "server_render": bool(lab_server.server_render),
                                   "renders": getattr(lab.view, "renders", 0)})

@@ -55,6 +55,7 @@ def to_rgb8(colors, out_float, out_u8) -> None:
     """(N,4) floats in [0,1] -> (N,3) uint8 by round(c * 255), GL's fixed-point conversion."""
     from lightlab.shading import compiled
     if compiled.rgb8(colors, out_u8):          # the same arithmetic, one compiled pass
+        out_u8[:0] = 0                         # a pyvista array: its setitem tells VTK (Modified)
         return
     np.multiply(colors[:, :3], 255.0, out=out_float)
     out_float += 0.5
@@ -221,6 +222,22 @@ class LabView(Shading):
         front, back = self._polys[0].point_data["front_rgb"], self._polys[1].point_data["back_rgb"]
         timing, res, two = self.shade_into(scene, v, front, back)
         t2 = time.perf_counter()
+        self._present(scene, v, two)
+        timing["write_ms"] += 1e3 * (time.perf_counter() - t2)
+        self.last_timing = timing
+        return self.last_timing
+
+    def show_colors(self, scene: AppScene, front, back, two_side: bool) -> None:
+        """Show the given per-vertex uint8 RGB colours (another view's: the browser-drawn
+        lab's, for a page without WebGL) as update() shows its own, without shading."""
+        self._polys[0].point_data["front_rgb"][...] = front
+        self._polys[1].point_data["back_rgb"][...] = back
+        for poly in self._polys:
+            poly.Modified()
+        self._present(scene, self.view_matrix(), bool(two_side))
+
+    def _present(self, scene, v, two):
+        """Flat or smooth, the clear colour, the culling and scale, the gizmos."""
         self._show_flat(scene, two)
         bg = tuple(scene.background) if getattr(scene, "background", None) else BACKGROUND
         if bg != self._background:
@@ -232,9 +249,6 @@ class LabView(Shading):
         for actor in self._actors:
             actor.SetScale(*map(float, scene.scale))
         self.update_gizmos(scene, v)
-        timing["write_ms"] += 1e3 * (time.perf_counter() - t2)
-        self.last_timing = timing
-        return self.last_timing
 
     def _show_flat(self, scene, two):
         """GL_FLAT: per-triangle colours of the provoking vertex (lightlab.shading.flat) as
