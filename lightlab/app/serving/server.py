@@ -278,8 +278,9 @@ class LabServer:
                                "lab_scale": [1.0, 1.0, 1.0], "lab_gizmos": [],
                                "lab_camera": None, "lab_arrows": None})
             self.send_view()
-            from lightlab.app.view import browser_ui
+            from lightlab.app.view import browser_ui, fallback
             self.server.enable_module(browser_ui.module())
+            self.fallback = fallback.attach(self.server, self.lab)   # pages without WebGL
         from lightlab.app.view import access, access_ui    # issue #22: keys, the view in words
         self.server.enable_module(access_ui.module())
         page.build(self.server, self.lab, server_render=self.server_render)

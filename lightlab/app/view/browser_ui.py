@@ -22,6 +22,7 @@ from lightlab.state import MAX_LIGHTS
 STATIC = Path(str(resources.files("lightlab.app.view") / "static"))   # package data (pyproject)
 SCRIPT = "__lightlab/lightlab-view.js"
 LINKS_SCRIPT = "__lightlab/lightlab-links.js"       # links and demos (app/links_ui.py)
+FALLBACK_SCRIPT = "__lightlab/lightlab-fallback.js" # no WebGL: the server's pictures (fallback.py)
 # VTK's trackball camera: left rotates, shift+left pans, ctrl+left rolls,
 # ctrl+shift+left and the right button zoom, the middle button pans, the wheel zooms.
 INTERACTION = [{"button": 1, "action": "Rotate"}, {"button": 2, "action": "Pan"},
@@ -31,13 +32,14 @@ INTERACTION = [{"button": 1, "action": "Rotate"}, {"button": 2, "action": "Pan"}
                {"button": 1, "action": "Zoom", "control": True, "shift": True},
                {"button": 1, "action": "Pan", "alt": True}]
 UNLIT = "lighting: false, interpolation: 1, ambient: 0, diffuse: 1"
-NO_WEBGL = ("This browser cannot draw WebGL, which the lab's view needs. Ask for the lab "
-            "with server-side pictures: lightlab serve --server-render.")
+NO_WEBGL = ("This browser cannot draw WebGL: the server draws the view's pictures instead "
+            "(slower; dragging does not turn the model, the view's keys do). A lab drawn by "
+            "the server from the start: lightlab serve --server-render.")
 
 
 def module() -> dict:
     """The trame module serving lightlab-view.js (also used by the classroom launcher)."""
-    return {"serve": {"__lightlab": str(STATIC)}, "scripts": [SCRIPT, LINKS_SCRIPT]}
+    return {"serve": {"__lightlab": str(STATIC)}, "scripts": [SCRIPT, LINKS_SCRIPT, FALLBACK_SCRIPT]}
 
 
 def stable(key, literal):
@@ -91,8 +93,8 @@ def view(server):
         server.state.setdefault(key, None)
     server.state.setdefault("program_show_context", False)
     html.Div(NO_WEBGL, v_if="utils.lightlab && !utils.lightlab.webgl", id="lightlab-no-webgl",
-             style="position: absolute; inset: 0; padding: 32px; color: #eee; z-index: 2;"
-                   " font: 16px/1.5 sans-serif;")
+             style="position: absolute; top: 0; left: 0; right: 0; padding: 6px 12px; z-index: 2;"
+                   " color: #eee; background: rgba(0, 0, 0, 0.65); font: 14px/1.4 sans-serif;")
     with vtk_widgets.VtkView(ref="view", background=("lab_background", list(BACKGROUND)),
                              interactor_settings=("lab_interaction", INTERACTION),
                              interactor_events=("lab_events", [])) as v:
