@@ -43,7 +43,6 @@ def _picture(pg, served, after=0):
     quiet, and `lightlab render` of scene.json at its size."""
     from lightlab.app.scene.model import AppScene
     from lightlab.app.view.render import render_scene
-    from lightlab.bench.browser import view_shot
     pg.wait_for_function("(n) => window.lightlabFallback && window.lightlabFallback.frames > n",
                          arg=after, timeout=60000)
     _quiet(pg)
