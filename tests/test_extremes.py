@@ -5,7 +5,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings, strategies as st
+from hypothesis import HealthCheck, example, given, settings, strategies as st
 
 from lightlab import LightingState, gl, reference_shade, shade
 from lightlab.bench import extremes
@@ -115,6 +115,7 @@ SETTINGS = settings(max_examples=60, deadline=None, suppress_health_check=[Healt
 
 @SETTINGS
 @given(seed=st.integers(0, 2 ** 32 - 1))
+@example(seed=4297706)   # compiled, colour material: a float64 factor past float32 times 0 (NaN)
 def test_extreme_states_shade_finite_in_range(seed):
     """Every field (lights, materials, model, vertices with w, normals, colours) drawn
     from 0, +-1e-45, +-1e-38, +-1e20, +-3e38, +-1e300 and ordinary numbers."""

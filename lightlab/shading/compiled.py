@@ -254,6 +254,8 @@ COMPILE_LOG = []        # {"inputs", "compute", "seconds", "source": "compiled" 
 
 
 CHUNK = 16384          # vertices per task handed to a thread (many tasks: balance on shared cores)
+TASKS_PER_THREAD = 8   # ... but no more tasks than this per thread (each costs a hand-off:
+                       # 1M vertices in 61 tasks 7.1 ms, in 16 tasks 6.0 ms; bench --quick)
 
 
 def _pool():
@@ -267,7 +269,9 @@ def _pool():
 
 def _run_all_from(fn, args, start):
     N = args[-1].shape[0]                            # X: one flag per vertex
-    futs = [_pool().submit(fn, s, min(s + CHUNK, N), *args) for s in range(start, N, CHUNK)]
+    pool = _pool()
+    step = max(CHUNK, -(-N // (TASKS_PER_THREAD * _STATE["threads"])))
+    futs = [pool.submit(fn, s, min(s + step, N), *args) for s in range(start, N, step)]
     for f in futs:
         f.result()
 

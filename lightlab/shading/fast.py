@@ -127,6 +127,11 @@ def _finish_from_factors(plan, k, Fout, colors, out, N, dt, wider):
         F = Fout[:Kf, s:e]
         cm = None if colors is None else _saturate(colors[s:e], dt)   # 1e300 -> max, not inf
         k.factors.accumulate(F, acc, cm, ww["t"])
+        if not (np.isfinite(F).all() and np.isfinite(acc).all()):
+            # a factor past float32 (the kernel took a flagged vertex's from float64) or a
+            # 0 * inf of it with a colour-material product: Decision "Extreme values"
+            out.fill(s, e, wider(s, e))
+            continue
         if out.terms is not None:
             tv = {side: {name: arr[s:e] for name, arr in d.items()}
                   for side, d in out.terms.items()}
