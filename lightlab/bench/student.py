@@ -9,7 +9,9 @@ What the page does against `lightlab serve --classroom`, message for message:
    and its first colours are in `lab_mesh`) and `trame.lifecycle.update("client_connected")`;
 3. change controls with `trame.state.update([{key, value}])`, call `trame.trigger(name,
    args, kwargs)`; the server's state pushes arrive as `publish:trame.state.topic:N`
-   messages, the colours as msgpack bytes (`lab_front`, `lab_back`, `lab_colors_rev`).
+   messages, the colours as msgpack bytes (`lab_front`, `lab_back`, `lab_colors_rev`);
+   like the page, say each colour revision is drawn (`trigger view_drawn(rev)`: with
+   no screen, at once).
 
 Every websocket message is msgpack ({"wslink": "1.0", "id", "method", "args", "kwargs"}
 out; "result" or "error" back), sent in binary frames of at most maxMsgSize, each frame
@@ -64,8 +66,10 @@ class Student:
     """One student's connection to one session. `pushes`: (monotonic time, keys, bytes of
     colours) of every state push; `state`: the state as this client knows it."""
 
-    def __init__(self, name="student"):
+    def __init__(self, name="student", ack_drawn=True):
         self.name = name
+        self.ack_drawn = ack_drawn     # say each colour push is drawn, as the page does
+        self._acks = set()
         self.state = {}
         self.pushes = []
         self.client_id = None
@@ -202,6 +206,16 @@ class Student:
         if "lab_colors_rev" in delta or nbytes:
             self.colors_rev = int(delta.get("lab_colors_rev") or self.colors_rev)
             self._color_event.set()
+            if self.ack_drawn and self.client_id is not None:   # the page: "drawn" (pacing.py)
+                t = asyncio.get_running_loop().create_task(
+                    self.trigger("view_drawn", self.colors_rev))
+                self._acks.add(t)
+                t.add_done_callback(self._ack_done)
+
+    def _ack_done(self, task):
+        self._acks.discard(task)
+        if not task.cancelled():
+            task.exception()              # retrieved: a closed socket is not an error here
 
     async def wait_colors(self, after_rev: int, timeout=10.0):
         """Wait for a colour push newer than revision `after_rev`; (monotonic time it came,

@@ -97,6 +97,7 @@ def measure(changes=60, warmup=5, progress=True):
                               end="", file=sys.stderr, flush=True)
                     time.sleep(0.15)                     # one change at a time, as a hand does
                 cpu = proc_cpu_s(proc.pid) - cpu0
+                drag = _drag(page, url)
                 health = json.loads(page.evaluate(
                     "() => fetch('lightlab/health').then(r => r.text())"))
                 sizes = page.evaluate("""() => ({
@@ -118,8 +119,36 @@ def measure(changes=60, warmup=5, progress=True):
               # the median over the measured changes (the health's last ones)
               "shade_cpu_ms_median": float(np.median(
                   (health.get("shade_cpu_ms_recent") or [np.nan])[-changes:])),
-              "colour_bytes": sizes["front"] + sizes["back"]}
+              "colour_bytes": sizes["front"] + sizes["back"], "drag": drag}
     return out, server
+
+
+_DRAG_JS = """async ([key, n, every]) => {
+  for (let k = 0; k < n; k++) {
+    window.trame.state.set(key, Math.round(1000 * (0.2 + 0.6 * k / n)) / 1000);
+    await new Promise(r => setTimeout(r, every));
+  }
+  return performance.now(); }"""
+
+
+def _drag(page, url, n=100, every_ms=30):
+    """A slider dragged: n values every_ms apart, then the ms from the last one to its
+    colours drawn (the server coalesces, and waits for the page: pacing.py)."""
+    import urllib.request
+    L = "window.lightlabView"
+    n0 = page.evaluate(f"() => [{L}.arrivals.length, {L}.drawn.length]")
+    t_end = page.evaluate(_DRAG_JS, [SLIDER, n, every_ms])
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline:
+        h = json.loads(urllib.request.urlopen(url + "lightlab/health", timeout=10).read())
+        rev = h["colors_rev"]
+        if not h["pending"] and page.evaluate(f"() => {L}.drawn.some(d => d[0] >= {rev})"):
+            break
+        time.sleep(0.05)
+    t = page.evaluate(f"() => {L}.drawn.find(d => d[0] >= {rev})[1]")
+    n1 = page.evaluate(f"() => [{L}.arrivals.length, {L}.drawn.length]")
+    return {"values": n, "every_ms": every_ms, "last_to_drawn_ms": t - t_end,
+            "pushes": n1[0] - n0[0], "drawn": n1[1] - n0[1]}
 
 
 def run_ui(args) -> int:
@@ -144,6 +173,10 @@ def run_ui(args) -> int:
     print(f"  server CPU per change {server['cpu_ms_per_change']:.1f} ms (the serve process, /proc); "
           f"shading {server['shade_ms']:.1f} ms wall, {server['shade_cpu_ms']:.1f} ms CPU "
           f"(last change); colours {server['colour_bytes']:,} bytes per change (front + back)")
+    d = server["drag"]
+    print(f"  a drag ({d['values']} values {d['every_ms']} ms apart): the last value's colours "
+          f"drawn {d['last_to_drawn_ms']:.0f} ms after it; {d['pushes']} colour pushes, "
+          f"{d['drawn']} frames drawn")
     want = 1.3 * server["shade_cpu_ms_median"] + 5.0
     print(f"  [{'PASS' if server['cpu_ms_per_change'] <= want else 'MISS'}: server CPU per change "
           f"<= 1.3 x shading CPU + 5 ms = {want:.1f} ms] (shading CPU: the median over the "

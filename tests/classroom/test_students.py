@@ -156,3 +156,38 @@ def test_bad_camera_messages_are_refused_with_a_message(room):
         finally:
             await a.close()
     run(scenario())
+
+
+def test_colours_wait_for_a_page_that_has_not_drawn_them(room):
+    """pacing.py: with AHEAD_MAX colour pushes not drawn, the next waits for the page's
+    view_drawn (the changes coalesce, the last value kept), or HOLD_S without word."""
+    from lightlab.app.serving.pacing import AHEAD_MAX, HOLD_S
+
+    async def scenario():
+        a = Student("slow-page", ack_drawn=False)
+        await a.open(room.url)
+        try:
+            await a.trigger("view_drawn", a.colors_rev)          # the page has drawn: heard
+            rev0 = a.colors_rev
+            for k in range(40):                                  # a drag, nothing drawn
+                await a.set_state(l0_diffuse_1=round(0.3 + 0.01 * k, 3))
+                await asyncio.sleep(0.01)
+            await asyncio.sleep(0.3 * HOLD_S)
+            assert a.colors_rev - rev0 == AHEAD_MAX              # held: the page is behind
+            await a.trigger("view_drawn", a.colors_rev)          # it caught up: the rest, at once
+            assert await a.wait_state(lambda s: a.front == core_front(l0_diffuse_1=0.69), 10)
+            assert a.colors_rev - rev0 <= AHEAD_MAX + 2
+            # silent longer than HOLD_S: sent anyway
+            for k in range(3):
+                await a.set_state(l0_diffuse_1=round(0.1 + 0.05 * k, 3))
+                await asyncio.sleep(0.05)
+            assert await a.wait_state(lambda s: a.front == core_front(l0_diffuse_1=0.2),
+                                      3 * HOLD_S + 10)
+            for bad in (-1, 10 ** 9, "7", None, True, 2.5):      # ignored, nothing breaks
+                await a.trigger("view_drawn", bad)
+            await a.set_state(l0_diffuse_1=0.45)
+            assert await a.wait_state(lambda s: a.front == core_front(l0_diffuse_1=0.45), 30)
+        finally:
+            await a.close()
+        assert room.health()["ok"]
+    run(scenario())

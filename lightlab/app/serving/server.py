@@ -16,6 +16,7 @@ import math
 import os
 
 from lightlab.app.scene.validate import CAMERA_KEYS, finite_vector
+from lightlab.app.serving.pacing import DrawnPacing
 
 log = logging.getLogger("lightlab.app")
 STALE_RETRY_S = 0.01      # re-ask for a frame still being encoded after this (trame-vtk: 0.5 s)
@@ -59,6 +60,7 @@ class LabServer:
         self.sent = {"mesh": None, "front": None, "back": None, "camera": None}
         lab.listeners.append(self.report)
         self.images = ServerImages(server)
+        self.pacing = DrawnPacing()             # colours no faster than the page draws them
         self.state.update(ui_values(lab.scene))
         self.state.update({"message": "", "message_kind": "info", "mesh_path": "",
                            "state_upload": None, "plan_text": self.plan_text(),
@@ -110,8 +112,12 @@ class LabServer:
                 self.send_view()
 
     def update_now(self):
-        """Shade what is pending, then send the colours (or ask for a server image)."""
+        """Shade what is pending, then send the colours (or ask for a server image) —
+        unless the page has not drawn the last pushes yet (pacing.py): then once it has."""
         self.pending["render"] = False
+        if not self.server_render and self.pacing.hold(self.state.lab_colors_rev or 0,
+                                                       self.schedule):
+            return
         try:
             self.lab.flush()
             self.status_later()
@@ -254,6 +260,8 @@ class LabServer:
         ctrl.trigger("scene_json")(lambda *_: lab.scene_json())
         ctrl.trigger("view_camera")(self.view_camera)
         ctrl.trigger("gizmo_moved")(self.gizmo_moved)
+        ctrl.trigger("view_drawn")(lambda rev=None, *_: self.pacing.drawn(
+            rev, self.state.lab_colors_rev or 0) and None)
         ctrl.add("on_server_bind")(lambda wslink_server: add_routes(wslink_server.app, self))
         self.images.wire(ctrl, self.server_render)
         if not self.server_render:

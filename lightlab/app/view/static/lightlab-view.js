@@ -11,12 +11,17 @@
 // - a narrow view (width < height) widens the view angle so the model stays framed;
 // - a click without drag sends the point and the camera to the server (view_click), which
 //   picks there; a drag starting on a light's sphere moves that light (gizmo_moved);
-// - times at which colour updates arrived (lightlabView.arrivals, for the benches).
+// - times at which colour updates arrived and were drawn (lightlabView.arrivals / drawn, for
+//   the benches); the drawn revision goes back to the server (view_drawn: pacing.py).
 (function () {
   "use strict";
   const CAMERA_EVERY_MS = 50;
   const GIZMO_EVERY_MS = 100;
   const CLICK_PX = 3;
+  // state behind the view's props other than the colours (browser_ui.py)
+  const VIEW_KEYS = ["lab_gizmos", "lab_gizmo_radius", "lab_arrows", "lab_two_side", "lab_scale",
+                     "lab_mesh", "lab_context", "lab_context_front", "lab_context_back",
+                     "program_show_context"];
   const cache = new WeakMap();
 
   function typed(Type, bytes) {
@@ -259,12 +264,29 @@
     window.trame.state.watch(["lab_background"], background);
     background(window.trame.state.get("lab_background"));
     sb.activeCamera.onModified(cameraModified);
+    // One render in the next frame for whatever changed the view meanwhile: the colours,
+    // and the state behind the view's other props (a representation shown or hidden, a light
+    // sphere moved): vue-vtk-js applies a changed prop but does not render it, and since the
+    // props are stable (utils.lightlab.stable) nothing else renders the view either.
+    let renderPending = false;
+    const renderSoon = () => {
+      if (renderPending) return;
+      renderPending = true;
+      requestAnimationFrame(() => {
+        renderPending = false;
+        if (!(sb.interactor && sb.interactor.isAnimating())) sb.render();   // a drag renders anyway
+      });
+    };
+    window.trame.state.watch(VIEW_KEYS, renderSoon);
     window.trame.state.watch(["lab_front", "lab_back", "lab_colors_rev"], (front, back, rev) => {
       L.arrivals.push([rev, performance.now()]);
       setColors(sb, "mesh-front", front);
       setColors(sb, "mesh-back", back);
-      if (!(sb.interactor && sb.interactor.isAnimating())) sb.render();   // a drag renders anyway
-      requestAnimationFrame(() => requestAnimationFrame(() => L.drawn.push([rev, performance.now()])));
+      renderSoon();
+      requestAnimationFrame(() => requestAnimationFrame(() => {
+        L.drawn.push([rev, performance.now()]);
+        if (typeof rev === "number") window.trame.trigger("view_drawn", [rev]);   // pacing.py
+      }));
     });
     bindPointer(sb);
     L.ready = true;
