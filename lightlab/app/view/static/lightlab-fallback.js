@@ -10,15 +10,7 @@
   const F = { frames: 0, asked: 0, active: false };
   window.lightlabFallback = F;
 
-  function hasWebGL() {
-    try {
-      const c = document.createElement("canvas");
-      return !!(c.getContext("webgl2") || c.getContext("webgl"));
-    } catch (e) {
-      return false;
-    }
-  }
-  if (hasWebGL()) return;
+  if (!window.lightlabView || window.lightlabView.webgl) return;   // lightlab-view.js: loaded first
   F.active = true;
 
   let busy = false, again = false, url = null;

@@ -66,6 +66,8 @@
     return obj;
   }
 
+  L.webgl = hasWebGL();                // lightlab-fallback.js reads it too
+
   function installUtils() {
     const t = window.trame;
     if (t && t.utils && !t.utils.lightlab) {
@@ -74,7 +76,7 @@
         u32: (b) => typed(Uint32Array, b),
         u8: (b) => typed(Uint8Array, b),
         stable,
-        webgl: hasWebGL(),
+        webgl: L.webgl,
       };
     }
     return !!(t && t.utils && t.utils.lightlab);
