@@ -14,13 +14,13 @@ import asyncio
 import logging
 import math
 import os
+import time
 
 from lightlab.app.scene.validate import CAMERA_KEYS, finite_vector
 from lightlab.app.serving.pacing import DrawnPacing
 
 log = logging.getLogger("lightlab.app")
 STALE_RETRY_S = 0.01      # re-ask for a frame still being encoded after this (trame-vtk: 0.5 s)
-SETTLE_S = 0.15           # push the final frame again this long after the last change
 STALE_POLL_S = 0.01       # ask for a frame still being encoded this often ...
 STALE_POLL_FOR_S = 5.0    # ... for at most this long after the last change
 STATUS_S = 0.5           # browser-drawn: the status line at most this often
@@ -363,7 +363,7 @@ class ServerImages:
     def __init__(self, server):
         self.server, self.ctrl = server, server.controller
         self.stale = StaleImages(server)
-        self.settle_handle = self.poll_handle = None
+        self.poll_handle = None
         self.poll_since = 0.0
 
     def wire(self, ctrl, server_render):
@@ -372,21 +372,11 @@ class ServerImages:
         ctrl.add("on_server_ready")(lambda **_: self.fast_stale_retry())
 
     def update(self):
-        """A new picture: render it, push it again once changes stop, poll stale frames."""
+        """A new picture: render it (its push waits for the encoding: finished_frames)."""
         self.ctrl.view_update()
-        self.settle_later()
-        self.poll_stale_later()
-
-    def settle_later(self):
-        if self.settle_handle is not None:
-            self.settle_handle.cancel()
-        try:
-            self.settle_handle = asyncio.get_running_loop().call_later(SETTLE_S, self.settle)
-        except RuntimeError:
-            self.settle_handle = None
 
     def settle(self):
-        self.settle_handle = None
+        """Render and push again (a new page's size: fresh_image)."""
         try:
             self.ctrl.view_update()
             self.poll_stale_later()
@@ -421,11 +411,37 @@ class ServerImages:
             loop.call_later(delay, self.settle)
 
     def fast_stale_retry(self):
-        """trame-vtk re-pushes stale frames after 0.5 s: ask much sooner (STALE_RETRY_S)."""
+        """trame-vtk re-pushes stale frames after 0.5 s: ask much sooner (STALE_RETRY_S);
+        and its pushes wait for the frame being encoded (finished_frames)."""
         root = getattr(self.server, "_root_protocol", None)
         for proto in getattr(root, "linkProtocols", []):
             if hasattr(proto, "delta_stale_time_before_render"):
                 proto.delta_stale_time_before_render = STALE_RETRY_S
+            if hasattr(proto, "still_render") and not getattr(proto, "_lightlab_finished", False):
+                proto.still_render = finished_frames(proto, proto.still_render)
+                proto._lightlab_finished = True
+
+
+ENCODE_WAIT_S = 1.0       # a push waits at most this long for the frame being encoded
+
+
+def finished_frames(proto, still_render):
+    """trame-vtk's still_render, but a reply that is "stale" (vtkWebApplication encodes on
+    a worker thread and hands out the previous frame meanwhile) waits for the new frame's
+    encoding and asks again with the same options: the same render, now encoded (asking
+    with a time of 0 would render again, with the stale reply's time would get nothing).
+    One render per change, no stale frame shown, no settle render."""
+    def call(options):
+        reply = still_render(options)
+        if not reply.get("stale"):
+            return reply
+        view, app = proto.get_view(options["view"]), proto.app
+        deadline = time.monotonic() + ENCODE_WAIT_S
+        while app.GetHasImagesBeingProcessed(view) and time.monotonic() < deadline:
+            time.sleep(0.001)
+        again = still_render({**options, "mtime": options.get("mtime") or 1})
+        return again if again.get("image") else reply
+    return call
 
 
 class StaleImages:
