@@ -12,13 +12,26 @@ import numpy as np
 import pytest
 
 
+class Served:
+    def __init__(self, proc, url, _lines):
+        self.proc, self.url = proc, url
+
+    def get(self, path):
+        with urllib.request.urlopen(self.url + path, timeout=10) as r:
+            return r.read()
+
+
 @pytest.fixture(scope="module")
 def server_render():
     pytest.importorskip("trame")
-    from conftest import start_server, stop_server
-    s = start_server("--server-render")
+    from lightlab.bench.classroom import spawn_serve
+    s = Served(*spawn_serve("--server-render"))
     yield s
-    stop_server(s)
+    s.proc.terminate()
+    try:
+        s.proc.wait(timeout=10)
+    except Exception:
+        s.proc.kill()
 
 
 def health(served):
