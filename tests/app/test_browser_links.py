@@ -170,6 +170,8 @@ def test_a_copied_link_shows_the_same_picture_on_another_server(browser, context
         stop_server(other)
 
 
+# CI budget: `pytest -m slow` (the link itself: test_links.py; another server: the test above)
+@pytest.mark.slow
 def test_a_link_shows_the_same_picture_in_classroom_mode(browser, context, served):
     """The link Copy link gives (links.share_query, checked above) opened in a student's
     own classroom session and on the plain lab: the same picture. The session's colour

@@ -167,6 +167,9 @@ TRIGGERS_JS = """async (calls) => {
 }"""
 
 
+# CI budget: `pytest -m slow` (hostile input in the new path: tests/classroom/test_students.py
+# floods, bad camera messages and isolation with the protocol client)
+@pytest.mark.slow
 def test_hostile_input_keeps_the_session_valid_and_the_neighbour_untouched(pair, room, data_dir):
     a, b = pair
     pid = session_pid(room, a.info["port"])

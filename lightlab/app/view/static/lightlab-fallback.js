@@ -13,7 +13,9 @@
   if (!window.lightlabView || window.lightlabView.webgl) return;   // lightlab-view.js: loaded first
   F.active = true;
 
-  let busy = false, again = false, url = null;
+  let busy = false, again = false, url = null, failures = 0;
+  const RETRY_MS = 500, RETRIES = 5;   // a picture that did not come: ask again, a few times
+  const ANSWER_MS = 5000;              // an ask sent while the connection starts may get no answer
   function image(box) {
     let img = document.getElementById("lightlab-frame");
     if (!img) {
@@ -30,12 +32,15 @@
     if (!box || !window.trame || !window.trame.trigger) return;
     if (busy) { again = true; return; }
     busy = true;
+    let ok = false;
     try {
       const r = box.getBoundingClientRect();
       const w = Math.max(16, Math.min(2048, Math.round(r.width)));
       const h = Math.max(16, Math.min(2048, Math.round(r.height)));
       F.asked += 1;
-      const bytes = await window.trame.trigger("view_frame", [w, h]);
+      const bytes = await Promise.race([
+        window.trame.trigger("view_frame", [w, h]),
+        new Promise((resolve) => setTimeout(() => resolve(null), ANSWER_MS))]);
       if (bytes && bytes.length) {
         const next = URL.createObjectURL(new Blob([bytes], { type: "image/png" }));
         const img = image(box);
@@ -43,18 +48,22 @@
         img.src = next;
         if (url) URL.revokeObjectURL(url);
         url = next;
+        ok = true;
       }
     } catch (e) {
       console.warn("lightlab: the server's picture failed", e);
     } finally {
       busy = false;
+      failures = ok ? 0 : failures + 1;
       if (again) { again = false; refresh(); }
+      else if (!ok && failures <= RETRIES) setTimeout(refresh, RETRY_MS);
     }
   }
   F.refresh = refresh;
   function start() {
     const t = window.trame;
-    if (!(t && t.state && t.state.watch && t.trigger && document.getElementById("lightlab-view"))) {
+    if (!(t && t.state && t.state.watch && t.trigger && document.getElementById("lightlab-view")
+          && t.state.get("lab_mesh"))) {                 // connected: the server's state is here
       setTimeout(start, 100);
       return;
     }
