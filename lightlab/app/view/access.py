@@ -76,9 +76,7 @@ class Access:
         front, back = lab.view.colors()
         term = self.state.term if isinstance(self.state.term, str) else ""
         v = lab.view.view_matrix()
-        st = lab.scene.state
-        two = bool(st.model.two_side and st.lighting)       # as the view shades (plotter.py)
-        return describe.facts(lab.mesh, lab.scene, v, front, back, two, term,
+        return describe.facts(lab.mesh, lab.scene, v, front, back, lab.view.two_side, term,
                               eye=lab.view.shaded_eye_geometry(lab.scene, v))
 
     def describe(self, announce=True):

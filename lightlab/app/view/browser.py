@@ -44,7 +44,6 @@ class BrowserView(Shading):
         self.colorize = None
         self.plan = None
         self.last_timing = {}
-        self.two_side = False
         self.scale = (1.0, 1.0, 1.0)
         self.mesh_rev = 0
         self.flat = False                      # glShadeModel(GL_FLAT): corners drawn unshared
@@ -104,8 +103,7 @@ class BrowserView(Shading):
     # ---- colours ----------------------------------------------------------------------
     def update(self, scene, view=None) -> dict:
         v = self.view_matrix() if view is None else np.asarray(view, dtype=np.float64)
-        timing, _res, two = self.shade_into(scene, v, self.front, self.back)
-        self.two_side = two
+        timing, _res, _two = self.shade_into(scene, v, self.front, self.back)   # sets two_side
         flat = getattr(scene, "shade_model", "smooth") == "flat"
         if flat != self.flat:                  # other corners: a new mesh for the browser
             self.flat = flat

@@ -21,7 +21,7 @@ import time
 import numpy as np
 
 from lightlab.app.scene.model import AppScene, Camera
-from lightlab.shading import shade
+from lightlab.shading import compiled, shade
 from lightlab.shading.flat import provoking_vertices
 from lightlab.state import MAX_LIGHTS
 
@@ -53,7 +53,6 @@ def palette_css(stops: int = 16) -> str:
 
 def to_rgb8(colors, out_float, out_u8) -> None:
     """(N,4) floats in [0,1] -> (N,3) uint8 by round(c * 255), GL's fixed-point conversion."""
-    from lightlab.shading import compiled
     if compiled.rgb8(colors, out_u8):          # the same arithmetic, one compiled pass
         out_u8[:0] = 0                         # a pyvista array: its setitem tells VTK (Modified)
         return
@@ -67,10 +66,17 @@ def indexes_to_rgb8(indexes, out_u8) -> None:
     out_u8[...] = PALETTE[i]
 
 
+def _eye_key(scene, v):
+    """What the eye-space geometry depends on: the view matrix and the scene's scale."""
+    return (np.asarray(v, np.float64).tobytes(), tuple(scene.scale))
+
+
 class Shading:
     """The colours of a mesh for a scene and view matrix, written as uint8 RGB arrays:
     what LabView (VTK) and BrowserView (browser-drawn) share. Needs self.mesh and
     self.colorize; set_mesh must call self._reset_shading()."""
+
+    two_side = False                       # TWO_SIDE colours shown (set by shade_into)
 
     def _reset_shading(self):
         self._float = np.empty((self.mesh.n_vertices, 3), dtype=np.float32)
@@ -89,14 +95,13 @@ class Shading:
     def shaded_eye_geometry(self, scene: AppScene, v):
         """The eye-space (points, normals) the current colours were shaded with, if they
         are for view matrix `v` and the scene's scale; else None. Shared: read only."""
-        key = (np.asarray(v, np.float64).tobytes(), tuple(scene.scale))
-        return self._eye if getattr(self, "_eye_key", None) == key else None
+        return self._eye if getattr(self, "_eye_key", None) == _eye_key(scene, v) else None
 
     def shade_into(self, scene: AppScene, v, front, back):
         """Shade with view matrix `v` into `front` (and `back` with TWO_SIDE on).
         Returns (timings in ms, the ShadeResult, whether two-sided colours are shown)."""
         t0 = time.perf_counter()
-        key = (v.tobytes(), tuple(scene.scale))
+        key = _eye_key(scene, v)
         if key != self._eye_key:
             self._eye = scene.eye_geometry(self.mesh.points, self.mesh.normals, v, dtype=np.float32)
             self._eye_key = key
@@ -107,7 +112,7 @@ class Shading:
         res = shade(state, self._eye[0], self._eye[1], dtype=np.float32,
                              terms=colorize is not None and state.lighting)
         t2, c2 = time.perf_counter(), time.process_time()
-        two = bool(state.model.two_side and state.lighting)
+        two = self.two_side = bool(state.model.two_side and state.lighting)
         write = indexes_to_rgb8 if state.index_mode else (lambda c, out: to_rgb8(c, self._float, out))
         shown = colorize(res, state) if colorize is not None else None
         if shown is not None:              # (front, back) RGB floats in [0, 1]
@@ -230,10 +235,8 @@ class LabView(Shading):
     def show_colors(self, scene: AppScene, front, back, two_side: bool) -> None:
         """Show the given per-vertex uint8 RGB colours (another view's: the browser-drawn
         lab's, for a page without WebGL) as update() shows its own, without shading."""
-        self._polys[0].point_data["front_rgb"][...] = front
+        self._polys[0].point_data["front_rgb"][...] = front     # pyvista's setitem: Modified
         self._polys[1].point_data["back_rgb"][...] = back
-        for poly in self._polys:
-            poly.Modified()
         self._present(scene, self.view_matrix(), bool(two_side))
 
     def _present(self, scene, v, two):
