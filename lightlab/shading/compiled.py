@@ -255,7 +255,7 @@ COMPILE_LOG = []        # {"inputs", "compute", "seconds", "source": "compiled" 
 
 CHUNK = 16384          # vertices per task handed to a thread (many tasks: balance on shared cores)
 TASKS_PER_THREAD = 8   # ... but no more tasks than this per thread (each costs a hand-off:
-                       # 1M vertices in 61 tasks 7.1 ms, in 16 tasks 6.0 ms; bench --quick)
+                       # S1, 1M vertices: 61 tasks 7.1 ms, 16 tasks 6.0 ms, timed once)
 
 
 def _pool():
