@@ -183,8 +183,10 @@ def test_colours_wait_for_a_page_that_has_not_drawn_them(room):
                 await asyncio.sleep(0.05)
             assert await a.wait_state(lambda s: a.front == core_front(l0_diffuse_1=0.2),
                                       3 * HOLD_S + 10)
-            for bad in (-1, 10 ** 9, "7", None, True, 2.5):      # ignored, nothing breaks
+            for bad in (-1, 10 ** 9, "7", None, True, 2.5):      # refused, nothing breaks
                 await a.trigger("view_drawn", bad)
+                assert await a.wait_state(lambda s: "View drawn: revision" in (s.get("message") or "")
+                                          and repr(str(bad))[1:-1][:10] in s["message"], 10), bad
             await a.set_state(l0_diffuse_1=0.45)
             assert await a.wait_state(lambda s: a.front == core_front(l0_diffuse_1=0.45), 30)
         finally:

@@ -227,6 +227,15 @@ class LabServer:
             self.report({}, f"Camera from the browser: {e}; nothing changed", "error")
             return None
 
+    def view_drawn(self, rev=None, *_):
+        """The page drew colour revision `rev` (pacing.py); anything else is refused."""
+        sent = self.state.lab_colors_rev or 0
+        if isinstance(rev, bool) or not isinstance(rev, int) or not 0 <= rev <= sent:
+            self.report({}, f"View drawn: revision {str(rev)[:40]!r} is not one this server "
+                            f"sent (0..{sent}); ignored", "error")
+            return
+        self.pacing.drawn(rev, sent)
+
     def gizmo_moved(self, i=None, where=None, *_):
         lab = self.lab
         if not (isinstance(i, int) and not isinstance(i, bool) and 0 <= i < len(lab.scene.state.lights)):
@@ -260,8 +269,7 @@ class LabServer:
         ctrl.trigger("scene_json")(lambda *_: lab.scene_json())
         ctrl.trigger("view_camera")(self.view_camera)
         ctrl.trigger("gizmo_moved")(self.gizmo_moved)
-        ctrl.trigger("view_drawn")(lambda rev=None, *_: self.pacing.drawn(
-            rev, self.state.lab_colors_rev or 0) and None)
+        ctrl.trigger("view_drawn")(self.view_drawn)
         ctrl.add("on_server_bind")(lambda wslink_server: add_routes(wslink_server.app, self))
         self.images.wire(ctrl, self.server_render)
         if not self.server_render:
